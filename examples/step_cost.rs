@@ -1,13 +1,16 @@
 //! Cost of one step of a relaxed ice cluster (for profiling, e.g. under
-//! `valgrind --tool=callgrind`): `cargo run --release --example step_cost -- N STEPS`.
+//! `valgrind --tool=callgrind`):
+//! `cargo run --release --example step_cost -- N STEPS [impact|relaxed] [rapier]`.
 //!
-//! Prints the wall time per step and per body-step, and the split between
-//! rapier's step and the plugin.
+//! Prints the wall time per step and per body-step, the runs of rapier's
+//! collision pipeline, and a fingerprint of the final state. `impact`: a
+//! monomer at 2000 cm/s onto the cluster; `rapier`: rapier's
+//! `PhysicsPipeline::step` every step instead of the neighbour list.
 
 use coag::contact::ModelOptions;
 use coag::material::Material;
 use coag::testbed;
-use coag::world::{Simulation, TimeStepControl};
+use coag::world::{Pipeline, Simulation, TimeStepControl};
 use std::time::Instant;
 
 fn main() {
@@ -26,7 +29,14 @@ fn main() {
         &[],
         &grains,
         ModelOptions::default(),
-        &TimeStepControl::default(),
+        &TimeStepControl {
+            pipeline: if args.get(4).is_some_and(|a| a == "rapier") {
+                Pipeline::Rapier
+            } else {
+                Pipeline::default()
+            },
+            ..TimeStepControl::default()
+        },
     )
     .unwrap();
     let contacts = sim.adhesion.contacts().len();
@@ -50,11 +60,12 @@ fn main() {
     }
     let l = sim.ledger();
     println!(
-        "fingerprint {fingerprint:016x}, contacts {} made {} broken {}, ledger error {:e}",
+        "fingerprint {fingerprint:016x}, contacts {} made {} broken {}, ledger error {:e}, collision detections {}",
         sim.adhesion.contacts().len(),
         sim.adhesion.contacts_made(),
         sim.adhesion.broken_contacts().len(),
-        l.relative_error
+        l.relative_error,
+        sim.collision_detections()
     );
     println!(
         "{n} grains, {contacts} contacts: {:.3} us per step, {:.1} ns per body-step, {:.2} M body-steps/s",

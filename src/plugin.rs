@@ -18,6 +18,14 @@
 //!    contact history; you remove the body it returns).
 //!
 //! See `examples/plugin.rs`.
+//!
+//! [`crate::world::Simulation`] uses the cheaper neighbour-list mode
+//! ([`Adhesion::use_neighbour_list`]): rapier's collision pipeline runs only
+//! when a grain has moved more than half a skin distance, new contacts are
+//! looked for among the pairs it found within the skin, and between runs
+//! [`Adhesion::advance`] makes the symplectic Euler step rapier's
+//! one-substep integration makes. Same contacts, same trajectories to
+//! rounding, about 4x fewer operations per step.
 
 use crate::contact::{ModelOptions, PairModel, Pointers};
 use crate::material::{ContactMaterial, Material};
@@ -134,6 +142,8 @@ pub struct Contact {
     last_distance: f64,
     last_energy: f64,
     last_normal_speed: f64,
+    /// (a/a0)^(1/2) at the last evaluation: the warm start of the next one.
+    last_root: f64,
 }
 
 /// A contact that broke.
@@ -281,6 +291,37 @@ pub struct Adhesion {
     kinetic: Kinetic,
     made: usize,
     broken: Vec<BrokenContact>,
+    /// The neighbour list of [`Adhesion::use_neighbour_list`]; `None`: new
+    /// contacts come from rapier's narrow phase every step.
+    neighbours: Option<Neighbours>,
+    /// The kick scaling (dt_prev + dt_next) / (2 dt_next) of the last force evaluation.
+    kick_scale: f64,
+    /// `scratch` holds the state [`Adhesion::advance`] just wrote.
+    fresh: bool,
+    /// The rotations in `scratch` follow the grains' angles step by step
+    /// (false after a gather or a grain added: recompute them exactly).
+    fresh_rotations: bool,
+    /// Steps since the rotations were last computed from the angles.
+    rotation_steps: u32,
+}
+
+/// Steps after which [`Adhesion::advance`] recomputes every grain's rotation
+/// (cos, sin) from its angle rather than rotating it by omega dt.
+const ROTATION_RESYNC: u32 = 1024;
+
+/// Unbonded grain pairs that may touch before the next rebuild: those within
+/// the skin at the last run of rapier's collision pipeline, plus contacts
+/// broken since. No pair outside it can touch while no grain has moved more
+/// than half the skin.
+#[derive(Clone, Debug, Default)]
+struct Neighbours {
+    skin: f64,
+    pairs: Vec<(GrainId, GrainId)>,
+    /// Grain positions at the last rebuild.
+    anchor: Vec<[f64; 2]>,
+    /// A grain moved more than half the skin, or grains were added.
+    stale: bool,
+    rebuilds: u64,
 }
 
 /// Sets the integration parameters a DEM needs (see `shared notes` in the
@@ -327,6 +368,11 @@ impl Adhesion {
             kinetic: Kinetic::default(),
             made: 0,
             broken: Vec::new(),
+            neighbours: None,
+            kick_scale: 1.0,
+            fresh: false,
+            fresh_rotations: false,
+            rotation_steps: 0,
         }
     }
 
@@ -436,6 +482,10 @@ impl Adhesion {
             alive: true,
         });
         self.by_collider.insert(collider, id);
+        self.fresh_rotations = false;
+        if let Some(nb) = &mut self.neighbours {
+            nb.stale = true;
+        }
         id
     }
 
@@ -451,6 +501,9 @@ impl Adhesion {
         g.alive = false;
         self.by_collider.remove(&g.collider);
         let body = g.body;
+        if let Some(nb) = &mut self.neighbours {
+            nb.pairs.retain(|&(a, b)| a != id && b != id);
+        }
         let mut k = 0;
         while k < self.contacts.len() {
             let c = self.contacts[k];
@@ -576,6 +629,7 @@ impl Adhesion {
             last_distance: 0.0,
             last_energy: 0.0,
             last_normal_speed: 0.0,
+            last_root: 0.0,
         });
         if self.tangential {
             let (si, sj) = (self.scratch[i as usize], self.scratch[j as usize]);
@@ -641,12 +695,64 @@ impl Adhesion {
         dt_prev: f64,
         dt_next: f64,
     ) -> Result<(), StepError> {
+        self.gather(bodies);
+        let kick = self.evaluate_contacts(dt_prev, dt_next);
+        let mut stored = self.stored;
+        for pair in narrow_phase.contact_pairs() {
+            let (Some(&a), Some(&b)) = (
+                self.by_collider.get(&pair.collider1),
+                self.by_collider.get(&pair.collider2),
+            ) else {
+                continue;
+            };
+            if self.touching(a, b) && !self.is_bonded(a, b) {
+                self.make_contact(a, b, kick, dt_next, &mut stored);
+            }
+        }
+        self.stored = stored;
+        self.finish_forces(Some(bodies), dt_prev, dt_next)
+    }
+
+    /// Whether grains a and b touch or overlap (delta >= 0) in the gathered state.
+    #[inline]
+    fn touching(&self, a: GrainId, b: GrainId) -> bool {
+        let (sa, sb) = (self.scratch[a as usize], self.scratch[b as usize]);
+        let rel = [sb.pos[0] - sa.pos[0], sb.pos[1] - sa.pos[1]];
+        let reach = self.grains[a as usize].radius + self.grains[b as usize].radius;
+        rel[0] * rel[0] + rel[1] * rel[1] <= reach * reach
+    }
+
+    /// Makes the contact of two touching grains and evaluates it, with the
+    /// event correction of contact making.
+    fn make_contact(&mut self, a: GrainId, b: GrainId, kick: f64, dt: f64, stored: &mut Stored) {
+        let k = self.add_contact(a, b);
+        self.made += 1;
+        let c = self.contacts[k];
+        if self.evaluate_contact(k, c, kick, stored) {
+            // Event correction: the grains touched (delta = 0) during the last
+            // step, so the attraction over [0, delta] did no work; an extra
+            // normal force over this step supplies the missing -U_n(delta),
+            // and the offset (dt/2) F v of the shadow energy that symplectic
+            // Euler conserves in the contact phase.
+            let c = self.contacts[k];
+            let f_c = self.models[c.model as usize].jkr.pull_off_force;
+            let shadow = 0.5 * dt * c.last_force * c.last_normal_speed;
+            self.event_correction(c.i, c.j, -c.last_energy - shadow, dt, f_c);
+        } else {
+            // cannot happen: a contact made at delta >= 0 is above the break overlap
+            self.remove_contact(k);
+        }
+    }
+
+    /// Evaluates every bonded contact in the gathered state, breaking those
+    /// beyond their break overlap; returns the kick interval. Resets the
+    /// forces and the stored energy first.
+    fn evaluate_contacts(&mut self, dt_prev: f64, dt_next: f64) -> f64 {
         let dt = dt_next;
         let equal = dt_prev == dt_next;
         // the interval over which this step's forces act (damping dissipation)
         let kick = if equal { dt } else { 0.5 * (dt_prev + dt_next) };
         self.last_dt_prev = dt_prev;
-        self.gather(bodies);
         self.forces.clear();
         self.forces.resize(self.grains.len(), [0.0; 3]);
         let mut stored = Stored::default();
@@ -685,41 +791,27 @@ impl Adhesion {
                     j: c.j,
                     time: self.time,
                 });
-                self.remove_contact(k);
-            }
-        }
-        for pair in narrow_phase.contact_pairs() {
-            let (Some(&a), Some(&b)) = (
-                self.by_collider.get(&pair.collider1),
-                self.by_collider.get(&pair.collider2),
-            ) else {
-                continue;
-            };
-            let (sa, sb) = (self.scratch[a as usize], self.scratch[b as usize]);
-            let rel = [sb.pos[0] - sa.pos[0], sb.pos[1] - sa.pos[1]];
-            let reach = self.grains[a as usize].radius + self.grains[b as usize].radius;
-            if rel[0] * rel[0] + rel[1] * rel[1] > reach * reach || self.is_bonded(a, b) {
-                continue;
-            }
-            let k = self.add_contact(a, b);
-            self.made += 1;
-            let c = self.contacts[k];
-            if self.evaluate_contact(k, c, kick, &mut stored) {
-                // Event correction: the grains touched (delta = 0) during the last
-                // step, so the attraction over [0, delta] did no work; an extra
-                // normal force over this step supplies the missing -U_n(delta),
-                // and the offset (dt/2) F v of the shadow energy that symplectic
-                // Euler conserves in the contact phase.
-                let c = self.contacts[k];
-                let f_c = self.models[c.model as usize].jkr.pull_off_force;
-                let shadow = 0.5 * dt * c.last_force * c.last_normal_speed;
-                self.event_correction(c.i, c.j, -c.last_energy - shadow, dt, f_c);
-            } else {
-                // cannot happen: a contact made at delta >= 0 is above the break overlap
+                if let Some(nb) = &mut self.neighbours {
+                    // the pair is within the pull-off gap: it may touch again
+                    nb.pairs.push((c.i, c.j));
+                }
                 self.remove_contact(k);
             }
         }
         self.stored = stored;
+        kick
+    }
+
+    /// Kinetic estimate, non-finite check and the kick scaling of the forces
+    /// just computed; hands them to rapier's bodies when `bodies` is given.
+    fn finish_forces(
+        &mut self,
+        mut bodies: Option<&mut RigidBodySet>,
+        dt_prev: f64,
+        dt_next: f64,
+    ) -> Result<(), StepError> {
+        let dt = dt_next;
+        let equal = dt_prev == dt_next;
         let dt_half = 0.5 * dt;
         // kick scaling of a changing step (exactly 1 for equal steps: not applied)
         let scale = if equal {
@@ -727,6 +819,7 @@ impl Adhesion {
         } else {
             (dt_prev + dt_next) / (2.0 * dt_next)
         };
+        self.kick_scale = scale;
         let mut kin = Kinetic::default();
         for (id, ((g, f), s)) in self
             .grains
@@ -769,14 +862,221 @@ impl Adhesion {
             // Every grain body is touched each step, even when its force did
             // not change: skipping untouched bodies (to spare rapier the
             // modified-body bookkeeping) changed the dynamics of free grains.
-            let b = &mut bodies[g.body];
-            b.reset_forces(false);
-            b.reset_torques(false);
-            b.add_force(Vector::new(f[0] * scale, f[1] * scale), false);
-            b.add_torque(f[2] * scale, false);
+            if let Some(bodies) = bodies.as_deref_mut() {
+                let b = &mut bodies[g.body];
+                b.reset_forces(false);
+                b.reset_torques(false);
+                b.add_force(Vector::new(f[0] * scale, f[1] * scale), false);
+                b.add_torque(f[2] * scale, false);
+            }
         }
         self.kinetic = kin;
         Ok(())
+    }
+
+    /// Switches to a neighbour list with the given skin (model units): new
+    /// contacts are then looked for among the pairs found within the skin by
+    /// the last run of rapier's collision pipeline, and the caller runs that
+    /// pipeline (with prediction distance [`Adhesion::skin`]) and
+    /// [`Adhesion::rebuild_neighbours`] only when [`Adhesion::neighbours_stale`]
+    /// says a grain has moved more than half the skin. With it, the step is
+    /// [`Adhesion::advance`] followed by [`Adhesion::apply_forces_listed`]
+    /// (what [`crate::world::Simulation`] does); rapier's `PhysicsPipeline`
+    /// is not stepped.
+    /// Calling it again changes the skin and marks the list stale.
+    pub fn use_neighbour_list(&mut self, skin: f64) {
+        let nb = self.neighbours.get_or_insert_with(Neighbours::default);
+        nb.skin = skin;
+        nb.stale = true;
+    }
+
+    /// The neighbour-list skin (model units), if one is in use.
+    pub fn skin(&self) -> Option<f64> {
+        self.neighbours.as_ref().map(|nb| nb.skin)
+    }
+
+    /// Whether the neighbour list must be rebuilt before the next force evaluation.
+    pub fn neighbours_stale(&self) -> bool {
+        self.neighbours.as_ref().is_some_and(|nb| nb.stale)
+    }
+
+    /// How many times the neighbour list was rebuilt.
+    pub fn neighbour_rebuilds(&self) -> u64 {
+        self.neighbours.as_ref().map_or(0, |nb| nb.rebuilds)
+    }
+
+    /// Unbonded pairs on the neighbour list now.
+    pub fn neighbour_pairs(&self) -> &[(GrainId, GrainId)] {
+        self.neighbours.as_ref().map_or(&[], |nb| &nb.pairs)
+    }
+
+    /// Rebuilds the neighbour list from rapier's narrow phase, which must have
+    /// been updated for the current poses with prediction distance
+    /// [`Adhesion::skin`]: the unbonded pairs with a gap of at most the skin.
+    pub fn rebuild_neighbours(&mut self, bodies: &RigidBodySet, narrow_phase: &NarrowPhase) {
+        let Some(mut nb) = self.neighbours.take() else {
+            return;
+        };
+        nb.anchor.clear();
+        nb.anchor.extend(self.grains.iter().map(|g| {
+            if g.alive {
+                let t = bodies[g.body].translation();
+                [t.x, t.y]
+            } else {
+                [f64::NAN; 2]
+            }
+        }));
+        nb.pairs.clear();
+        for pair in narrow_phase.contact_pairs() {
+            let (Some(&a), Some(&b)) = (
+                self.by_collider.get(&pair.collider1),
+                self.by_collider.get(&pair.collider2),
+            ) else {
+                continue;
+            };
+            let (pa, pb) = (nb.anchor[a as usize], nb.anchor[b as usize]);
+            let gap = c_dist([pb[0] - pa[0], pb[1] - pa[1]])
+                - self.grains[a as usize].radius
+                - self.grains[b as usize].radius;
+            if gap <= nb.skin && !self.is_bonded(a, b) {
+                nb.pairs.push((a.min(b), a.max(b)));
+            }
+        }
+        // the narrow phase's order is rapier's; sort for a canonical order
+        nb.pairs.sort_unstable();
+        nb.stale = false;
+        nb.rebuilds += 1;
+        self.neighbours = Some(nb);
+    }
+
+    /// One step of symplectic Euler for every grain with the forces of the
+    /// last force evaluation, the step rapier's one-substep integration makes:
+    /// v += F/m dt, omega += M/I dt, x += v dt, theta += omega dt (kicked by
+    /// the variable-step scaling of [`Adhesion::apply_forces_between`]).
+    /// Reads and writes the rapier bodies (so changes made to them between
+    /// steps count), advances the time, marks the neighbour list stale when
+    /// a grain has moved more than half the skin, and stops with an error
+    /// naming the grain on a non-finite state. Rapier's body rotation is not
+    /// advanced (the colliders are disks); [`Grain::angle`] is.
+    pub fn advance(&mut self, bodies: &mut RigidBodySet, dt: f64) -> Result<(), StepError> {
+        self.time += dt;
+        self.scratch.resize(self.grains.len(), BodyState::default());
+        let scale = self.kick_scale;
+        // the rotations in `scratch` are those of the angles unless the last
+        // force evaluation gathered them afresh, or grains were added
+        let resync = !self.fresh_rotations || self.rotation_steps >= ROTATION_RESYNC;
+        self.rotation_steps = if resync { 0 } else { self.rotation_steps + 1 };
+        let mut moved: f64 = 0.0;
+        let anchor = self.neighbours.as_ref().map(|nb| nb.anchor.as_slice());
+        for (id, g) in self.grains.iter_mut().enumerate() {
+            if !g.alive {
+                continue;
+            }
+            let f = self.forces.get(id).copied().unwrap_or([0.0; 3]);
+            let b = &mut bodies[g.body];
+            let (t, v, w) = (b.translation(), b.linvel(), b.angvel());
+            let (ax, ay) = (f[0] * scale / g.mass, f[1] * scale / g.mass);
+            let aw = f[2] * scale / g.inertia;
+            let vel = [v.x + ax * dt, v.y + ay * dt];
+            let spin = w + aw * dt;
+            let pos = [t.x + vel[0] * dt, t.y + vel[1] * dt];
+            g.angle += spin * dt;
+            let bad = if !(pos[0].is_finite() && pos[1].is_finite()) {
+                Some("position")
+            } else if !(vel[0].is_finite() && vel[1].is_finite()) {
+                Some("velocity")
+            } else if !spin.is_finite() {
+                Some("spin")
+            } else {
+                None
+            };
+            if let Some(what) = bad {
+                return Err(StepError::NonFinite {
+                    grain: id as GrainId,
+                    tag: g.tag,
+                    time: self.time,
+                    what,
+                    seconds: None,
+                });
+            }
+            b.set_linvel(Vector::new(vel[0], vel[1]), false);
+            b.set_angvel(spin, false);
+            b.set_translation(Vector::new(pos[0], pos[1]), false);
+            if let Some(p0) = anchor.and_then(|a| a.get(id)) {
+                let (dx, dy) = (pos[0] - p0[0], pos[1] - p0[1]);
+                moved = moved.max(dx * dx + dy * dy);
+            }
+            let prev = self.scratch[id].rot;
+            let phi = spin * dt;
+            let rot = if resync || phi.abs() > 1e-3 {
+                [g.angle.cos(), g.angle.sin()]
+            } else {
+                // rotate the last (cos, sin) by phi: Taylor series to phi^5
+                // (error below 2e-21 for |phi| <= 1e-3), renormalized; exact
+                // again every ROTATION_RESYNC steps
+                let p2 = phi * phi;
+                let c = 1.0 - 0.5 * p2 * (1.0 - p2 / 12.0);
+                let sn = phi * (1.0 - p2 / 6.0 * (1.0 - 0.05 * p2));
+                let r = [c * prev[0] - sn * prev[1], sn * prev[0] + c * prev[1]];
+                let k = 1.5 - 0.5 * (r[0] * r[0] + r[1] * r[1]);
+                [r[0] * k, r[1] * k]
+            };
+            self.scratch[id] = BodyState {
+                pos,
+                vel,
+                rot,
+                spin,
+            };
+        }
+        if let Some(nb) = &mut self.neighbours {
+            // a grain added since the rebuild has no anchor: stale too
+            if moved > 0.25 * nb.skin * nb.skin || nb.anchor.len() < self.grains.len() {
+                nb.stale = true;
+            }
+        }
+        self.fresh = true;
+        self.fresh_rotations = true;
+        Ok(())
+    }
+
+    /// [`Adhesion::apply_forces_between`] with the neighbour list of
+    /// [`Adhesion::use_neighbour_list`] as the source of new contacts, which
+    /// must be up to date ([`Adhesion::neighbours_stale`] false). The forces
+    /// stay with the plugin for [`Adhesion::advance`]; rapier's bodies do
+    /// not get them.
+    pub fn apply_forces_listed(
+        &mut self,
+        bodies: &RigidBodySet,
+        dt_prev: f64,
+        dt_next: f64,
+    ) -> Result<(), StepError> {
+        if !self.fresh {
+            self.gather(bodies);
+        }
+        self.fresh = false;
+        let kick = self.evaluate_contacts(dt_prev, dt_next);
+        let mut stored = self.stored;
+        if let Some(mut nb) = self.neighbours.take() {
+            let mut k = 0;
+            while k < nb.pairs.len() {
+                let (a, b) = nb.pairs[k];
+                if self.touching(a, b) {
+                    nb.pairs.swap_remove(k);
+                    self.make_contact(a, b, kick, dt_next, &mut stored);
+                } else {
+                    k += 1;
+                }
+            }
+            self.neighbours = Some(nb);
+        }
+        self.stored = stored;
+        self.finish_forces(None, dt_prev, dt_next)
+    }
+
+    /// Force and torque on grain `id` from the last force evaluation (model
+    /// units; without the variable-step kick scaling).
+    pub fn force(&self, id: GrainId) -> [f64; 3] {
+        self.forces.get(id as usize).copied().unwrap_or([0.0; 3])
     }
 
     /// Velocity and spin of grain `id` synchronized with its position (model
@@ -803,6 +1103,29 @@ impl Adhesion {
     /// the adaptive step follows. Pairs outside the narrow phase cannot touch
     /// within a step (the prediction distance covers the motion).
     pub fn fastest_normal_speed(&self, bodies: &RigidBodySet, narrow_phase: &NarrowPhase) -> f64 {
+        let unbonded = narrow_phase.contact_pairs().filter_map(|pair| {
+            let (Some(&a), Some(&b)) = (
+                self.by_collider.get(&pair.collider1),
+                self.by_collider.get(&pair.collider2),
+            ) else {
+                return None;
+            };
+            (!self.is_bonded(a, b)).then_some((a, b))
+        });
+        self.fastest_normal_speed_of(bodies, unbonded)
+    }
+
+    /// [`Adhesion::fastest_normal_speed`] with the neighbour list's pairs as
+    /// the unbonded pairs that may touch.
+    pub fn fastest_normal_speed_listed(&self, bodies: &RigidBodySet) -> f64 {
+        self.fastest_normal_speed_of(bodies, self.neighbour_pairs().iter().copied())
+    }
+
+    fn fastest_normal_speed_of(
+        &self,
+        bodies: &RigidBodySet,
+        unbonded: impl Iterator<Item = (GrainId, GrainId)>,
+    ) -> f64 {
         let state = |id: GrainId| {
             let b = &bodies[self.grains[id as usize].body];
             let (t, v) = (b.translation(), b.linvel());
@@ -818,16 +1141,8 @@ impl Adhesion {
         for c in &self.contacts {
             vmax = vmax.max(vn(c.i, c.j).abs());
         }
-        for pair in narrow_phase.contact_pairs() {
-            let (Some(&a), Some(&b)) = (
-                self.by_collider.get(&pair.collider1),
-                self.by_collider.get(&pair.collider2),
-            ) else {
-                continue;
-            };
-            if !self.is_bonded(a, b) {
-                vmax = vmax.max(-vn(a, b));
-            }
+        for (a, b) in unbonded {
+            vmax = vmax.max(-vn(a, b));
         }
         vmax
     }
@@ -880,8 +1195,15 @@ impl Adhesion {
         } else {
             None
         };
-        let Some(o) = self.models[c.model as usize].evaluate(rel, vrel, si.rot, sj.rot, ptr, dt)
-        else {
+        let Some(o) = self.models[c.model as usize].evaluate_from(
+            rel,
+            vrel,
+            si.rot,
+            sj.rot,
+            ptr,
+            dt,
+            c.last_root,
+        ) else {
             return false;
         };
         let fi = &mut self.forces[c.i as usize];
@@ -894,6 +1216,7 @@ impl Adhesion {
         fj[2] += o.torque_j;
         let c = &mut self.contacts[k];
         c.last_force = o.normal_force;
+        c.last_root = o.radius_root;
         let d = c_dist(rel);
         c.last_distance = d;
         c.last_energy = o.normal_energy;

@@ -51,6 +51,37 @@ pub struct TimeStepControl {
     pub adaptive: bool,
     /// Integration scheme. Default: rapier's symplectic Euler.
     pub scheme: Scheme,
+    /// How new contacts are found and the bodies advanced. Default: a
+    /// neighbour list with a skin of 0.1 smallest radii.
+    pub pipeline: Pipeline,
+}
+
+/// How a [`Simulation`] finds new contacts and advances the bodies. Both give
+/// the same dynamics (the same symplectic Euler step, the same contacts made
+/// in the same steps); they differ in cost and in rounding.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Pipeline {
+    /// rapier's collision pipeline (broad and narrow phase) runs only when a
+    /// grain has moved more than half the skin since its last run, with the
+    /// skin as prediction distance; new contacts are looked for among the
+    /// unbonded pairs it found within the skin. Between runs the plugin
+    /// advances the bodies with the step rapier's one-substep integration
+    /// makes ([`Adhesion::advance`]). `skin` is in units of the smallest
+    /// grain radius.
+    NeighbourList { skin: f64 },
+    /// rapier's `PhysicsPipeline::step` every step: collision detection and
+    /// integration by rapier, the path of a rapier user's own world.
+    Rapier,
+}
+
+/// The default skin of the neighbour list, in smallest grain radii.
+pub const DEFAULT_SKIN: f64 = 0.1;
+
+impl Default for Pipeline {
+    fn default() -> Self {
+        Pipeline::NeighbourList { skin: DEFAULT_SKIN }
+    }
 }
 
 impl Default for TimeStepControl {
@@ -61,6 +92,7 @@ impl Default for TimeStepControl {
             fixed: None,
             adaptive: false,
             scheme: Scheme::SymplecticEuler,
+            pipeline: Pipeline::default(),
         }
     }
 }
@@ -208,21 +240,21 @@ impl Simulation {
                 g.tag,
             );
         }
+        if let Pipeline::NeighbourList { skin } = control.pipeline {
+            if !(skin > 0.0 && skin.is_finite()) {
+                return Err(SimError::BadGrain {
+                    index: 0,
+                    reason: format!("the neighbour-list skin must be positive, got {skin}"),
+                });
+            }
+        }
         let dt = resolve_time_step(&adhesion, &world.bodies, control)?;
         let pd = adhesion.prediction_distance(&world.bodies, dt);
         configure(&mut world.integration_parameters, dt, pd);
         adhesion.bond_touching(&world.bodies);
-        // populate the narrow phase for the first step
-        world.collision_pipeline.step(
-            pd,
-            &mut world.islands,
-            &mut world.broad_phase,
-            &mut world.narrow_phase,
-            &mut world.bodies,
-            &mut world.colliders,
-            &(),
-            &(),
-        );
+        // populate the narrow phase (and the neighbour list) for the first step
+        set_skin(&mut adhesion, control);
+        detect_collisions(&mut world, &mut adhesion, pd);
         let by_period =
             adhesion.shortest_period().unwrap_or(f64::INFINITY) / control.steps_per_period;
         let smallest_dc = adhesion
@@ -250,9 +282,7 @@ impl Simulation {
             Scheme::VelocityVerlet => 0.0,
         };
         let t_unit = sim.units().time;
-        let w = &mut sim.world;
-        sim.adhesion
-            .apply_forces_between(&mut w.bodies, &w.narrow_phase, dt_prev, dt)
+        sim.apply_forces(dt_prev, dt)
             .map_err(|e| e.with_time_unit(t_unit))?;
         let l0 = sim.ledger_model();
         sim.initial_total = l0.0 + l0.1 + l0.2.total() + l0.3.total();
@@ -318,19 +348,29 @@ impl Simulation {
     pub fn step(&mut self) -> Result<(), SimError> {
         let adaptive = self.is_adaptive();
         let t_unit = self.adhesion.units().time;
+        let listed = self.adhesion.skin().is_some();
         let w = &mut self.world;
         let h = self.dt;
-        w.integration_parameters.dt = h;
-        w.integration_parameters.min_ccd_dt = h;
-        w.step();
-        self.adhesion
-            .after_step(&w.bodies, h)
-            .map_err(|e| e.with_time_unit(t_unit))?;
+        if listed {
+            self.adhesion
+                .advance(&mut w.bodies, h)
+                .map_err(|e| e.with_time_unit(t_unit))?;
+        } else {
+            w.integration_parameters.dt = h;
+            w.integration_parameters.min_ccd_dt = h;
+            w.step();
+            self.adhesion
+                .after_step(&w.bodies, h)
+                .map_err(|e| e.with_time_unit(t_unit))?;
+        }
         let mut next = self.dt_nominal;
         if adaptive {
-            let v = self
-                .adhesion
-                .fastest_normal_speed(&w.bodies, &w.narrow_phase);
+            let v = if listed {
+                self.adhesion.fastest_normal_speed_listed(&w.bodies)
+            } else {
+                self.adhesion
+                    .fastest_normal_speed(&w.bodies, &w.narrow_phase)
+            };
             let by_speed = if v > 0.0 {
                 self.control.overlap_fraction * self.smallest_dc / v
             } else {
@@ -351,12 +391,37 @@ impl Simulation {
                 next = rest;
             }
         }
-        self.adhesion
-            .apply_forces_between(&mut w.bodies, &w.narrow_phase, h, next)
+        if self.adhesion.neighbours_stale() {
+            let pd = w.integration_parameters.normalized_prediction_distance;
+            detect_collisions(w, &mut self.adhesion, pd);
+        }
+        self.apply_forces(h, next)
             .map_err(|e| e.with_time_unit(t_unit))?;
         self.dt = next;
         self.steps += 1;
         Ok(())
+    }
+
+    /// The forces of the current state, by the pipeline in use.
+    fn apply_forces(&mut self, dt_prev: f64, dt_next: f64) -> Result<(), StepError> {
+        let w = &mut self.world;
+        if self.adhesion.skin().is_some() {
+            self.adhesion
+                .apply_forces_listed(&w.bodies, dt_prev, dt_next)
+        } else {
+            self.adhesion
+                .apply_forces_between(&mut w.bodies, &w.narrow_phase, dt_prev, dt_next)
+        }
+    }
+
+    /// Runs of rapier's collision pipeline so far (one per neighbour-list
+    /// rebuild; every step with [`Pipeline::Rapier`]).
+    pub fn collision_detections(&self) -> u64 {
+        if self.adhesion.skin().is_some() {
+            self.adhesion.neighbour_rebuilds()
+        } else {
+            self.steps + 1
+        }
     }
 
     /// (kinetic translational, rotational, stored, dissipated), model units.
@@ -500,23 +565,48 @@ impl Simulation {
         };
         let pd = self.adhesion.prediction_distance(&world.bodies, dt);
         configure(&mut world.integration_parameters, dt, pd);
-        world.collision_pipeline.step(
-            pd,
-            &mut world.islands,
-            &mut world.broad_phase,
-            &mut world.narrow_phase,
-            &mut world.bodies,
-            &mut world.colliders,
-            &(),
-            &(),
-        );
+        set_skin(&mut self.adhesion, control);
+        detect_collisions(world, &mut self.adhesion, pd);
         self.dt = dt;
-        self.adhesion
-            .apply_forces(&mut world.bodies, &world.narrow_phase, dt)?;
+        self.apply_forces(dt, dt)?;
         let l0 = self.ledger_model();
         self.initial_total = l0.0 + l0.1 + l0.2.total() + l0.3.total();
         self.initial_kinetic = l0.0 + l0.1;
         Ok(id)
+    }
+}
+
+/// Switches the plugin to the neighbour list of `control`, with the skin in
+/// units of the smallest grain radius present.
+fn set_skin(adhesion: &mut Adhesion, control: &TimeStepControl) {
+    if let Pipeline::NeighbourList { skin } = control.pipeline {
+        let rmin = adhesion
+            .grains()
+            .iter()
+            .filter(|g| g.alive)
+            .map(|g| g.radius)
+            .fold(f64::INFINITY, f64::min);
+        adhesion.use_neighbour_list(skin * rmin);
+    }
+}
+
+/// Runs rapier's collision pipeline on the current poses, with the skin as
+/// prediction distance and a neighbour-list rebuild when one is in use (else
+/// with `prediction_distance`).
+fn detect_collisions(world: &mut PhysicsWorld, adhesion: &mut Adhesion, prediction_distance: f64) {
+    let pd = adhesion.skin().unwrap_or(prediction_distance);
+    world.collision_pipeline.step(
+        pd,
+        &mut world.islands,
+        &mut world.broad_phase,
+        &mut world.narrow_phase,
+        &mut world.bodies,
+        &mut world.colliders,
+        &(),
+        &(),
+    );
+    if adhesion.skin().is_some() {
+        adhesion.rebuild_neighbours(&world.bodies, &world.narrow_phase);
     }
 }
 

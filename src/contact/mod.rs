@@ -200,26 +200,47 @@ impl PairModel {
         pointers: Option<&mut Pointers>,
         dt: f64,
     ) -> Option<PairOutput> {
+        self.evaluate_from(rel, vrel, rot_i, rot_j, pointers, dt, 0.0)
+    }
+
+    /// [`PairModel::evaluate`] with the contact radius found by a Newton
+    /// iteration warm-started from `root`, the [`PairOutput::radius_root`] of
+    /// the previous evaluation (0: none; see [`normal::radius_ratio_warm`]).
+    /// The result agrees with the cold evaluation to rounding.
+    #[allow(clippy::too_many_arguments)]
+    #[inline]
+    pub fn evaluate_from(
+        &self,
+        rel: [f64; 2],
+        vrel: [f64; 2],
+        rot_i: [f64; 2],
+        rot_j: [f64; 2],
+        pointers: Option<&mut Pointers>,
+        dt: f64,
+        root: f64,
+    ) -> Option<PairOutput> {
         let d = (rel[0] * rel[0] + rel[1] * rel[1]).sqrt();
         let delta = self.radius_i + self.radius_j - d;
         if delta < self.break_overlap {
             return None;
         }
         let jkr = &self.jkr;
-        let x = normal::radius_ratio(delta / jkr.critical_displacement)?;
+        let (x, y) = normal::radius_ratio_warm(delta / jkr.critical_displacement, root)?;
         let n = [rel[0] / d, rel[1] / d];
         let t = [-n[1], n[0]];
-        let f_jkr = jkr.pull_off_force * normal::force_ratio(x);
+        let f_jkr = jkr.pull_off_force * normal::force_ratio_xy(x, y);
         let mut out = PairOutput {
-            normal_energy: jkr.pull_off_force * jkr.critical_displacement * normal::energy_ratio(x),
+            normal_energy: jkr.pull_off_force
+                * jkr.critical_displacement
+                * normal::energy_ratio_xy(x, y),
             ..PairOutput::default()
         };
         // dU/ddelta: repulsive normal force on j along n
         let mut fn_total = f_jkr;
         let mut ft = 0.0;
         if let Some(ptr) = pointers {
-            let dx_ddelta = 1.0 / (jkr.critical_displacement * normal::doverlap_dx(x));
-            let tang = self.tangential_state(ptr, n, t, d, rot_i, rot_j, x, f_jkr, &mut out);
+            let dx_ddelta = 1.0 / (jkr.critical_displacement * normal::doverlap_dx_xy(x, y));
+            let tang = self.tangential_state(ptr, n, t, d, rot_i, rot_j, x, y, f_jkr, &mut out);
             fn_total += tang.dudx * dx_ddelta;
             ft = tang.ft;
             out.torque_i = tang.torque_i;
@@ -235,6 +256,7 @@ impl PairModel {
         out.normal_force = f_jkr;
         out.delta = delta;
         out.radius_ratio = x;
+        out.radius_root = y;
         Some(out)
     }
 
@@ -250,6 +272,7 @@ impl PairModel {
         rot_i: [f64; 2],
         rot_j: [f64; 2],
         x: f64,
+        y: f64,
         f_normal: f64,
         out: &mut PairOutput,
     ) -> Tangential {
@@ -262,7 +285,7 @@ impl PairModel {
         let mut res = Tangential::default();
 
         if let Some(rl) = &self.rolling {
-            let (kr, dkr) = rl.stiffness_at(x);
+            let (kr, dkr) = rl.stiffness_at_xy(x, y);
             let (mut sb, mut cb) = rel_angle(ci, cj);
             let h = half_versine(sb, cb);
             if h > self.critical_roll_versine {
@@ -417,6 +440,8 @@ pub struct PairOutput {
     pub delta: f64,
     /// a / a0.
     pub radius_ratio: f64,
+    /// (a / a0)^(1/2), the warm start of the next [`PairModel::evaluate_from`].
+    pub radius_root: f64,
     pub normal_energy: f64,
     pub rolling_energy: f64,
     pub sliding_energy: f64,

@@ -129,6 +129,58 @@ pub fn radius_ratio(d: f64) -> Option<f64> {
     Some(y * y)
 }
 
+/// [`radius_ratio`] warm-started from `y0`, a previous value of y = x^(1/2)
+/// (0: none), for contacts followed step by step: Newton on the quartic
+/// y^4 - (2/3) y - c = 0 until the quadratic error estimate of the last
+/// correction dy, (f''/2f') dy^2, is below 1e-16 y; then x and y agree with
+/// the closed form to rounding. Falls back to the closed form near the double
+/// root at the break (f' < 0.3, x < 0.39) or when 4 steps do not converge.
+/// Returns (x, y), or `None` for d < -1.
+#[inline]
+pub fn radius_ratio_warm(d: f64, y0: f64) -> Option<(f64, f64)> {
+    if d < -1.0 {
+        return None;
+    }
+    if y0 > 0.0 {
+        let c = d / (2.0 * CBRT6);
+        let mut y = y0;
+        for _ in 0..4 {
+            let y2 = y * y;
+            let fp = 4.0 * y2 * y - 2.0 / 3.0;
+            if fp < 0.3 {
+                break;
+            }
+            let dy = (y2 * y2 - 2.0 / 3.0 * y - c) / fp;
+            y -= dy;
+            // error of the new y: (f''/2f') dy^2 = 6 y^2 dy^2 / f'
+            if 6.0 * y2 * dy * dy <= 1e-16 * y * fp {
+                return Some((y * y, y));
+            }
+        }
+    }
+    let x = radius_ratio(d)?;
+    Some((x, x.sqrt()))
+}
+
+/// F/F_c = 4 (x^3 - x y) with y = x^(1/2) given.
+#[inline]
+pub fn force_ratio_xy(x: f64, y: f64) -> f64 {
+    4.0 * x * (x * x - y)
+}
+
+/// d(delta/delta_c)/dx with y = x^(1/2) given.
+#[inline]
+pub fn doverlap_dx_xy(x: f64, y: f64) -> f64 {
+    CBRT6 * (4.0 * x - 2.0 / (3.0 * y))
+}
+
+/// [`energy_ratio`] with y = x^(1/2) given.
+#[inline]
+pub fn energy_ratio_xy(x: f64, y: f64) -> f64 {
+    let x2 = x * x;
+    4.0 * CBRT6 * (0.8 * x2 * x2 * x - 4.0 / 3.0 * x2 * x * y + x2 / 3.0) - P_TOUCH
+}
+
 /// The JKR contact of one grain pair, in any consistent unit system.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Jkr {
@@ -190,6 +242,41 @@ mod tests {
         assert!(overlap_ratio(X_TOUCH).abs() < 1e-15);
         assert!((overlap_ratio(X_BREAK) + 1.0).abs() < 1e-15);
         assert!((energy_ratio(X_TOUCH)).abs() < 1e-14);
+    }
+
+    /// The warm-started inversion against the parametric curve (x known
+    /// exactly there), from guesses as far off as a fast impact's step and
+    /// from no guess, everywhere on the stable branch including next to the
+    /// break where it falls back to the closed form.
+    #[test]
+    fn warm_inversion_matches_parametric_curve() {
+        let n = 20000;
+        let mut worst: f64 = 0.0;
+        for k in 0..=n {
+            let x = X_BREAK * 1.001 + (4.0 - X_BREAK) * (k as f64 / n as f64).powi(2);
+            let d = overlap_ratio(x);
+            for guess in [0.0, 1e-9, 1e-6, 1e-4, 1e-2, -1e-2] {
+                let y0 = if guess == 0.0 {
+                    0.0
+                } else {
+                    (x * (1.0 + guess)).sqrt()
+                };
+                let (xw, yw) = radius_ratio_warm(d, y0).unwrap();
+                // no worse than the closed form, to rounding
+                let cold = (radius_ratio(d).unwrap() - x).abs() / x;
+                worst = worst.max((xw - x).abs() / x - cold);
+                assert!((yw * yw - xw).abs() <= 4e-16 * xw, "y^2 = x at x = {x}");
+            }
+        }
+        assert!(worst < 2e-15, "worst excess relative error {worst:e}");
+        assert_eq!(radius_ratio_warm(-1.0 - 1e-12, 0.8), None);
+        // the xy forms are the x forms
+        for x in [X_BREAK, 0.5, X_TOUCH, 1.0, 2.7] {
+            let y = x.sqrt();
+            assert!((force_ratio_xy(x, y) - force_ratio(x)).abs() < 1e-14);
+            assert!((doverlap_dx_xy(x, y) - doverlap_dx(x)).abs() < 1e-14);
+            assert!((energy_ratio_xy(x, y) - energy_ratio(x)).abs() < 1e-14);
+        }
     }
 
     #[test]

@@ -49,6 +49,16 @@ impl Rolling {
         }
     }
 
+    /// [`Rolling::stiffness_at`] with y = x^(1/2) given.
+    #[inline]
+    pub fn stiffness_at_xy(&self, x: f64, y: f64) -> (f64, f64) {
+        if self.contact_radius_factor {
+            (self.stiffness * x * y, 1.5 * self.stiffness * y)
+        } else {
+            (self.stiffness, 0.0)
+        }
+    }
+
     /// Torque needed to start rolling, M_crit = 4 F_c (a/a0)^(3/2) xi_crit (eq. 12),
     /// i.e. k_r R xi_crit.
     pub fn critical_torque(&self, reduced_radius: f64, x: f64) -> f64 {

@@ -766,12 +766,13 @@ fn cool(
 fn quench(sim: &mut Simulation, members: &[GrainId]) {
     for &g in members {
         let body = sim.adhesion.grains()[g as usize].body;
+        let f = sim.adhesion.force(g);
         let b = &mut sim.world.bodies[body];
-        let (f, v) = (b.user_force(), b.linvel());
-        if f.x * v.x + f.y * v.y < 0.0 {
+        let v = b.linvel();
+        if f[0] * v.x + f[1] * v.y < 0.0 {
             b.set_linvel(Vector::ZERO, false);
         }
-        if b.user_torque() * b.angvel() < 0.0 {
+        if f[2] * b.angvel() < 0.0 {
             b.set_angvel(0.0, false);
         }
     }
