@@ -1,7 +1,9 @@
 //! Whole steps: relaxed ice clusters of 40, 1000 and 10000 grains (0.1 µm),
-//! split into rapier's part and the plugin's part; the same with each
-//! sub-model on and off; a whole 40-grain collision run; and independent
-//! runs in parallel (rayon) against one after the other.
+//! with the neighbour-list pipeline (the default) and with rapier's
+//! `PhysicsPipeline::step` every step, split into rapier's part and the
+//! plugin's part; the same with each sub-model on and off; a whole 40-grain
+//! collision run; and independent runs in parallel (rayon) against one after
+//! the other.
 //!
 //! Throughput is in grains: criterion's elements per second are body-steps
 //! per second. The clusters are BPCA aggregates bonded at the JKR
@@ -12,7 +14,7 @@
 use coag::contact::ModelOptions;
 use coag::material::Material;
 use coag::testbed;
-use coag::world::{GrainInit, Simulation, TimeStepControl};
+use coag::world::{GrainInit, Pipeline, Simulation, TimeStepControl};
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use rayon::prelude::*;
 use std::time::Duration;
@@ -22,14 +24,15 @@ fn ice() -> Material {
 }
 
 fn sim(grains: &[GrainInit], options: ModelOptions) -> Simulation {
-    Simulation::new(
-        vec![ice()],
-        &[],
-        grains,
-        options,
-        &TimeStepControl::default(),
-    )
-    .unwrap()
+    sim_with(grains, options, Pipeline::default())
+}
+
+fn sim_with(grains: &[GrainInit], options: ModelOptions, pipeline: Pipeline) -> Simulation {
+    let control = TimeStepControl {
+        pipeline,
+        ..TimeStepControl::default()
+    };
+    Simulation::new(vec![ice()], &[], grains, options, &control).unwrap()
 }
 
 fn steps(c: &mut Criterion) {
@@ -43,7 +46,11 @@ fn steps(c: &mut Criterion) {
         }
         let mut s = sim(&grains, ModelOptions::default());
         g.bench_function(format!("full/{n}"), |b| b.iter(|| s.step().unwrap()));
-        let mut s = sim(&grains, ModelOptions::default());
+        let mut s = sim_with(&grains, ModelOptions::default(), Pipeline::Rapier);
+        g.bench_function(format!("full_rapier_pipeline/{n}"), |b| {
+            b.iter(|| s.step().unwrap())
+        });
+        let mut s = sim_with(&grains, ModelOptions::default(), Pipeline::Rapier);
         let dt = s.world.integration_parameters.dt;
         g.bench_function(format!("plugin_apply_forces/{n}"), |b| {
             b.iter(|| {
@@ -53,7 +60,7 @@ fn steps(c: &mut Criterion) {
                     .unwrap()
             })
         });
-        let mut s = sim(&grains, ModelOptions::default());
+        let mut s = sim_with(&grains, ModelOptions::default(), Pipeline::Rapier);
         g.bench_function(format!("rapier_step/{n}"), |b| b.iter(|| s.world.step()));
     }
     g.finish();
@@ -87,14 +94,16 @@ fn channels(c: &mut Criterion) {
         let mut s = sim(&grains, o);
         let contacts = s.adhesion.contacts().len() as u64;
         g.throughput(Throughput::Elements(contacts));
-        let dt = s.world.integration_parameters.dt;
+        let dt = s.time_step() / s.units().time;
         g.bench_function(format!("plugin_apply_forces/{name}"), |b| {
             b.iter(|| {
-                let w = &mut s.world;
                 s.adhesion
-                    .apply_forces(&mut w.bodies, &w.narrow_phase, dt)
+                    .apply_forces_listed(&s.world.bodies, dt, dt)
                     .unwrap()
             })
+        });
+        g.bench_function(format!("full_step/{name}"), |b| {
+            b.iter(|| s.step().unwrap())
         });
     }
     g.finish();

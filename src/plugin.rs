@@ -288,7 +288,8 @@ pub struct Adhesion {
     time: f64,
     dissipated: Dissipated,
     stored: Stored,
-    kinetic: Kinetic,
+    /// The coming step of the last force evaluation.
+    last_dt_next: f64,
     made: usize,
     broken: Vec<BrokenContact>,
     /// The neighbour list of [`Adhesion::use_neighbour_list`]; `None`: new
@@ -365,7 +366,7 @@ impl Adhesion {
             time: 0.0,
             dissipated: Dissipated::default(),
             stored: Stored::default(),
-            kinetic: Kinetic::default(),
+            last_dt_next: 0.0,
             made: 0,
             broken: Vec::new(),
             neighbours: None,
@@ -416,9 +417,6 @@ impl Adhesion {
         &self.stored
     }
     /// Kinetic energy at the last [`Adhesion::apply_forces`].
-    pub fn kinetic(&self) -> &Kinetic {
-        &self.kinetic
-    }
     /// Number of contacts made since the start (initial bonds excluded).
     pub fn contacts_made(&self) -> usize {
         self.made
@@ -806,13 +804,11 @@ impl Adhesion {
     /// just computed; hands them to rapier's bodies when `bodies` is given.
     fn finish_forces(
         &mut self,
-        mut bodies: Option<&mut RigidBodySet>,
+        bodies: Option<&mut RigidBodySet>,
         dt_prev: f64,
         dt_next: f64,
     ) -> Result<(), StepError> {
-        let dt = dt_next;
         let equal = dt_prev == dt_next;
-        let dt_half = 0.5 * dt;
         // kick scaling of a changing step (exactly 1 for equal steps: not applied)
         let scale = if equal {
             1.0
@@ -820,29 +816,59 @@ impl Adhesion {
             (dt_prev + dt_next) / (2.0 * dt_next)
         };
         self.kick_scale = scale;
+        self.last_dt_next = dt_next;
+        // one sum to detect a non-finite force (NaN and infinities propagate)
+        let mut sum = 0.0;
+        for (g, f) in self.grains.iter().zip(&self.forces) {
+            if g.alive {
+                sum += f[0] + f[1] + f[2];
+            }
+        }
+        if !sum.is_finite() {
+            for (id, (g, f)) in self.grains.iter().zip(&self.forces).enumerate() {
+                if g.alive && !(f[0].is_finite() && f[1].is_finite() && f[2].is_finite()) {
+                    return Err(StepError::NonFinite {
+                        grain: id as GrainId,
+                        tag: g.tag,
+                        time: self.time,
+                        what: if f[2].is_finite() {
+                            "contact force"
+                        } else {
+                            "contact torque"
+                        },
+                        seconds: None,
+                    });
+                }
+            }
+        }
+        if let Some(bodies) = bodies {
+            for (g, f) in self.grains.iter().zip(&self.forces) {
+                if !g.alive {
+                    continue;
+                }
+                // Every grain body is touched each step, even when its force did
+                // not change: skipping untouched bodies (to spare rapier the
+                // modified-body bookkeeping) changed the dynamics of free grains.
+                let b = &mut bodies[g.body];
+                b.reset_forces(false);
+                b.reset_torques(false);
+                b.add_force(Vector::new(f[0] * scale, f[1] * scale), false);
+                b.add_torque(f[2] * scale, false);
+            }
+        }
+        Ok(())
+    }
+
+    /// The kinetic energy of the last force evaluation (see [`Kinetic`]),
+    /// computed when asked from the velocities and forces of that evaluation.
+    pub fn kinetic(&self) -> Kinetic {
+        let (dt_prev, dt_next) = (self.last_dt_prev, self.last_dt_next);
+        let equal = dt_prev == dt_next;
+        let dt_half = 0.5 * dt_next;
         let mut kin = Kinetic::default();
-        for (id, ((g, f), s)) in self
-            .grains
-            .iter()
-            .zip(&self.forces)
-            .zip(&self.scratch)
-            .enumerate()
-        {
+        for ((g, f), s) in self.grains.iter().zip(&self.forces).zip(&self.scratch) {
             if !g.alive {
                 continue;
-            }
-            if !(f[0].is_finite() && f[1].is_finite() && f[2].is_finite()) {
-                return Err(StepError::NonFinite {
-                    grain: id as GrainId,
-                    tag: g.tag,
-                    time: self.time,
-                    what: if f[2].is_finite() {
-                        "contact force"
-                    } else {
-                        "contact torque"
-                    },
-                    seconds: None,
-                });
             }
             let v2 = s.vel[0] * s.vel[0] + s.vel[1] * s.vel[1];
             if equal {
@@ -859,19 +885,8 @@ impl Adhesion {
                     0.5 * g.mass * (vx * vx + vy * vy) - c * g.mass * (ax * ax + ay * ay);
                 kin.rotational += 0.5 * g.inertia * w * w - c * g.inertia * aw * aw;
             }
-            // Every grain body is touched each step, even when its force did
-            // not change: skipping untouched bodies (to spare rapier the
-            // modified-body bookkeeping) changed the dynamics of free grains.
-            if let Some(bodies) = bodies.as_deref_mut() {
-                let b = &mut bodies[g.body];
-                b.reset_forces(false);
-                b.reset_torques(false);
-                b.add_force(Vector::new(f[0] * scale, f[1] * scale), false);
-                b.add_torque(f[2] * scale, false);
-            }
         }
-        self.kinetic = kin;
-        Ok(())
+        kin
     }
 
     /// Switches to a neighbour list with the given skin (model units): new
@@ -1011,13 +1026,9 @@ impl Adhesion {
             let rot = if resync || phi.abs() > 1e-3 {
                 [g.angle.cos(), g.angle.sin()]
             } else {
-                // rotate the last (cos, sin) by phi: Taylor series to phi^5
-                // (error below 2e-21 for |phi| <= 1e-3), renormalized; exact
-                // again every ROTATION_RESYNC steps
-                let p2 = phi * phi;
-                let c = 1.0 - 0.5 * p2 * (1.0 - p2 / 12.0);
-                let sn = phi * (1.0 - p2 / 6.0 * (1.0 - 0.05 * p2));
-                let r = [c * prev[0] - sn * prev[1], sn * prev[0] + c * prev[1]];
+                // rotate the last (cos, sin) by phi (Taylor series),
+                // renormalized; exact again every ROTATION_RESYNC steps
+                let r = crate::contact::rotate(prev, crate::contact::rotation_by(phi));
                 let k = 1.5 - 0.5 * (r[0] * r[0] + r[1] * r[1]);
                 [r[0] * k, r[1] * k]
             };

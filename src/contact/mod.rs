@@ -57,6 +57,8 @@ pub struct PairModel {
     pub critical_roll_angle: f64,
     /// sin^2(b_c / 2) = (xi_crit / 2R)^2, the slip test.
     pub critical_roll_versine: f64,
+    /// (cos b_c, sin b_c).
+    pub critical_roll_rotation: [f64; 2],
 }
 
 /// Switches and parameters of the sub-models.
@@ -154,8 +156,14 @@ impl PairModel {
         } else {
             f64::INFINITY
         };
+        let critical_roll_rotation = if critical_roll_angle.is_finite() {
+            [critical_roll_angle.cos(), critical_roll_angle.sin()]
+        } else {
+            [-1.0, 0.0]
+        };
         PairModel {
             critical_roll_versine,
+            critical_roll_rotation,
             radius_i,
             radius_j,
             reduced_radius: r,
@@ -226,7 +234,8 @@ impl PairModel {
         }
         let jkr = &self.jkr;
         let (x, y) = normal::radius_ratio_warm(delta / jkr.critical_displacement, root)?;
-        let n = [rel[0] / d, rel[1] / d];
+        let inv_d = 1.0 / d;
+        let n = [rel[0] * inv_d, rel[1] * inv_d];
         let t = [-n[1], n[0]];
         let f_jkr = jkr.pull_off_force * normal::force_ratio_xy(x, y);
         let mut out = PairOutput {
@@ -289,10 +298,14 @@ impl PairModel {
             let (mut sb, mut cb) = rel_angle(ci, cj);
             let h = half_versine(sb, cb);
             if h > self.critical_roll_versine {
-                // slip back to |b| = b_c, keeping s fixed to first order
-                let b = sb.atan2(cb);
-                let target = self.critical_roll_angle.copysign(b);
-                let delta_b = target - b;
+                // slip back to |b| = b_c, keeping s fixed to first order:
+                // delta_b = -sign(b) (|b| - b_c), from the sine and cosine of |b| - b_c
+                let (cc, sc) = (
+                    self.critical_roll_rotation[0],
+                    self.critical_roll_rotation[1],
+                );
+                let excess = small_angle(sb.abs() * cc - cb * sc, cb * cc + sb.abs() * sc);
+                let delta_b = -excess.copysign(sb);
                 let wi = ri * ci[0];
                 let wj = rj * cj[0];
                 let ai = -delta_b * wj / (wi + wj);
@@ -301,10 +314,11 @@ impl PairModel {
                     .sliding
                     .map(|sl| 0.5 * sl.stiffness * sq(ri * ci[1] + rj * cj[1]));
                 let u_before = 2.0 * kr * r * r * h;
-                ptr.p_i = rotate(ptr.p_i, [ai.cos(), ai.sin()]);
-                ptr.p_j = rotate(ptr.p_j, [aj.cos(), aj.sin()]);
-                ci = rotate(ci, [ai.cos(), ai.sin()]);
-                cj = rotate(cj, [aj.cos(), aj.sin()]);
+                let (rot_a, rot_b) = (rotation_by(ai), rotation_by(aj));
+                ptr.p_i = rotate(ptr.p_i, rot_a);
+                ptr.p_j = rotate(ptr.p_j, rot_b);
+                ci = rotate(ci, rot_a);
+                cj = rotate(cj, rot_b);
                 (sb, cb) = rel_angle(ci, cj);
                 let u_after = 2.0 * kr * r * r * half_versine(sb, cb);
                 let s_after = self
@@ -336,13 +350,13 @@ impl PairModel {
                     for _ in 0..3 {
                         let w = ri * ci[0] + rj * cj[0];
                         let a = (target - s) / w;
-                        let rot = [a.cos(), a.sin()];
+                        let rot = rotation_by(a);
                         ci = rotate(ci, rot);
                         cj = rotate(cj, rot);
                         a_tot += a;
                         s = ri * ci[1] + rj * cj[1];
                     }
-                    let rot = [a_tot.cos(), a_tot.sin()];
+                    let rot = rotation_by(a_tot);
                     ptr.p_i = rotate(ptr.p_i, rot);
                     ptr.p_j = rotate(ptr.p_j, rot);
                     out.sliding_dissipated += u_before - 0.5 * ks * s * s;
@@ -495,6 +509,34 @@ pub fn rotate(v: [f64; 2], rot: [f64; 2]) -> [f64; 2] {
 #[inline]
 fn unrotate(v: [f64; 2], rot: [f64; 2]) -> [f64; 2] {
     rotate(v, [rot[0], -rot[1]])
+}
+
+/// The rotation (cos phi, sin phi), by Taylor series for |phi| <= 1e-3
+/// (truncation below 2e-21), the slips' and steps' usual case.
+#[inline]
+pub fn rotation_by(phi: f64) -> [f64; 2] {
+    if phi.abs() <= 1e-3 {
+        let p2 = phi * phi;
+        [
+            1.0 - 0.5 * p2 * (1.0 - p2 / 12.0),
+            phi * (1.0 - p2 / 6.0 * (1.0 - 0.05 * p2)),
+        ]
+    } else {
+        [phi.cos(), phi.sin()]
+    }
+}
+
+/// The angle atan2(s, c), by series when it is small (|s/c| <= 1e-3, c > 0;
+/// truncation below 2e-22).
+#[inline]
+fn small_angle(s: f64, c: f64) -> f64 {
+    if c > 0.0 && s.abs() <= 1e-3 * c {
+        let t = s / c;
+        let t2 = t * t;
+        t * (1.0 - t2 / 3.0 * (1.0 - 0.6 * t2))
+    } else {
+        s.atan2(c)
+    }
 }
 
 /// (sin b, cos b) of b = a_j - a_i.

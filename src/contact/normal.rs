@@ -142,7 +142,7 @@ pub fn radius_ratio_warm(d: f64, y0: f64) -> Option<(f64, f64)> {
         return None;
     }
     if y0 > 0.0 {
-        let c = d / (2.0 * CBRT6);
+        let c = d * HALF_INV_CBRT6;
         let mut y = y0;
         for _ in 0..4 {
             let y2 = y * y;
@@ -161,6 +161,9 @@ pub fn radius_ratio_warm(d: f64, y0: f64) -> Option<(f64, f64)> {
     let x = radius_ratio(d)?;
     Some((x, x.sqrt()))
 }
+
+/// 1 / (2 6^(1/3)).
+const HALF_INV_CBRT6: f64 = 0.5 / CBRT6;
 
 /// F/F_c = 4 (x^3 - x y) with y = x^(1/2) given.
 #[inline]
