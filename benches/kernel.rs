@@ -1,5 +1,8 @@
 //! The force kernel alone: `PairModel::evaluate` per contact, with each
-//! sub-model (rolling, sliding, damping) on or off.
+//! sub-model (rolling, sliding, damping) on or off; cold (closed-form JKR
+//! inversion) and warm (`evaluate_from`, Newton from the contact radius one
+//! step earlier, the overlap having changed by 0.01 delta_c: the default
+//! speed limit per step, the worst case).
 //!
 //! 4096 ice contacts (grains of 0.1 µm, model units) near equilibrium with
 //! small random rolling and sliding displacements, below the slip limits.
@@ -21,6 +24,8 @@ struct Case {
     vrel: [f64; 2],
     rot_i: [f64; 2],
     rot_j: [f64; 2],
+    /// (a/a0)^(1/2) one step earlier.
+    root: f64,
 }
 
 fn model(options: ModelOptions) -> PairModel {
@@ -47,11 +52,13 @@ fn cases(m: &PairModel) -> (Vec<Case>, Vec<Pointers>) {
         let ptr = PairModel::make_pointers(n, [1.0, 0.0], [1.0, 0.0]);
         // small body rotations: rolling and sliding displacements well below the slip limits
         let (ai, aj): (f64, f64) = (rng.random_range(-1e-6..1e-6), rng.random_range(-1e-6..1e-6));
+        let before = (2.0 - d + 0.01 * dc) / dc;
         cs.push(Case {
             rel,
             vrel: [rng.random_range(-1e-3..1e-3), rng.random_range(-1e-3..1e-3)],
             rot_i: [ai.cos(), ai.sin()],
             rot_j: [aj.cos(), aj.sin()],
+            root: coag::contact::normal::radius_ratio(before).unwrap().sqrt(),
         });
         ps.push(ptr);
     }
@@ -107,23 +114,31 @@ fn kernel(c: &mut Criterion) {
         let m = model(o);
         let (cs, ps) = cases(&m);
         let tangential = m.tangential();
-        g.bench_function(name, |b| {
-            b.iter_batched_ref(
-                || ps.clone(),
-                |ps| {
-                    let mut acc = 0.0;
-                    for (c, p) in cs.iter().zip(ps.iter_mut()) {
-                        let ptr = if tangential { Some(p) } else { None };
-                        let o = m
-                            .evaluate(c.rel, c.vrel, c.rot_i, c.rot_j, ptr, 1e-3)
-                            .unwrap();
-                        acc += o.force_j[0] + o.torque_i;
-                    }
-                    black_box(acc)
-                },
-                BatchSize::LargeInput,
-            )
-        });
+        for warm in [false, true] {
+            let label = if warm {
+                format!("{name}/warm")
+            } else {
+                name.to_string()
+            };
+            g.bench_function(label, |b| {
+                b.iter_batched_ref(
+                    || ps.clone(),
+                    |ps| {
+                        let mut acc = 0.0;
+                        for (c, p) in cs.iter().zip(ps.iter_mut()) {
+                            let ptr = if tangential { Some(p) } else { None };
+                            let root = if warm { c.root } else { 0.0 };
+                            let o = m
+                                .evaluate_from(c.rel, c.vrel, c.rot_i, c.rot_j, ptr, 1e-3, root)
+                                .unwrap();
+                            acc += o.force_j[0] + o.torque_i;
+                        }
+                        black_box(acc)
+                    },
+                    BatchSize::LargeInput,
+                )
+            });
+        }
     }
     g.finish();
 }

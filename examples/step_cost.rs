@@ -41,9 +41,7 @@ fn main() {
     .unwrap();
     let contacts = sim.adhesion.contacts().len();
     let t = Instant::now();
-    for _ in 0..steps {
-        sim.step().unwrap();
-    }
+    sim.step_n(steps).unwrap();
     let s = t.elapsed().as_secs_f64() / steps as f64;
     // bit pattern of the final state, to check that an optimisation changed nothing
     let mut fingerprint: u64 = 0;

@@ -195,9 +195,7 @@ pub fn run_collision(
         .window
         .unwrap_or_else(|| 50.0 * sim.adhesion.shortest_period().unwrap_or(0.0) * sim.units().time);
     let finish = loop {
-        for _ in 0..check_every {
-            sim.step()?;
-        }
+        sim.step_n(check_every)?;
         let t = sim.time();
         progress((t / settle.max_duration).min(1.0));
         if t >= settle.max_duration {

@@ -304,6 +304,10 @@ pub struct Adhesion {
     fresh_rotations: bool,
     /// Steps since the rotations were last computed from the angles.
     rotation_steps: u32,
+    /// `scratch` holds every grain's current state (the rapier bodies may lag).
+    state_current: bool,
+    /// The rapier bodies lag behind `scratch` (see [`Adhesion::sync_bodies`]).
+    bodies_behind: bool,
 }
 
 /// Steps after which [`Adhesion::advance`] recomputes every grain's rotation
@@ -374,6 +378,8 @@ impl Adhesion {
             fresh: false,
             fresh_rotations: false,
             rotation_steps: 0,
+            state_current: false,
+            bodies_behind: false,
         }
     }
 
@@ -481,6 +487,7 @@ impl Adhesion {
         });
         self.by_collider.insert(collider, id);
         self.fresh_rotations = false;
+        self.state_current = false;
         if let Some(nb) = &mut self.neighbours {
             nb.stale = true;
         }
@@ -644,6 +651,8 @@ impl Adhesion {
     }
 
     fn gather(&mut self, bodies: &RigidBodySet) {
+        debug_assert!(!self.bodies_behind, "gathering from bodies that lag behind");
+        self.state_current = true;
         self.scratch.resize(self.grains.len(), BodyState::default());
         for (g, s) in self.grains.iter().zip(self.scratch.iter_mut()) {
             if !g.alive {
@@ -974,6 +983,43 @@ impl Adhesion {
     /// naming the grain on a non-finite state. Rapier's body rotation is not
     /// advanced (the colliders are disks); [`Grain::angle`] is.
     pub fn advance(&mut self, bodies: &mut RigidBodySet, dt: f64) -> Result<(), StepError> {
+        self.state_current = false;
+        self.advance_state(bodies, dt)?;
+        self.sync_bodies(bodies);
+        Ok(())
+    }
+
+    /// The next force evaluation and [`Adhesion::advance_state`] read the
+    /// grains' state from the rapier bodies (call it when they may have
+    /// been changed from outside since the last step).
+    pub fn invalidate_state(&mut self) {
+        self.state_current = false;
+    }
+
+    /// Writes the plugin's grain state (position, velocity, spin) into the
+    /// rapier bodies if [`Adhesion::advance_state`] has moved it on since.
+    pub fn sync_bodies(&mut self, bodies: &mut RigidBodySet) {
+        if !self.bodies_behind {
+            return;
+        }
+        for (g, st) in self.grains.iter().zip(&self.scratch) {
+            if !g.alive {
+                continue;
+            }
+            let b = &mut bodies[g.body];
+            b.set_linvel(Vector::new(st.vel[0], st.vel[1]), false);
+            b.set_angvel(st.spin, false);
+            b.set_translation(Vector::new(st.pos[0], st.pos[1]), false);
+        }
+        self.bodies_behind = false;
+    }
+
+    /// [`Adhesion::advance`] without writing the rapier bodies: the state is
+    /// read from them only after [`Adhesion::invalidate_state`] (or a grain
+    /// added), else taken from the plugin's own record of the last step, and
+    /// written back by [`Adhesion::sync_bodies`], which must come before
+    /// anything reads the bodies (rapier's collision pipeline included).
+    pub fn advance_state(&mut self, bodies: &RigidBodySet, dt: f64) -> Result<(), StepError> {
         self.time += dt;
         self.scratch.resize(self.grains.len(), BodyState::default());
         let scale = self.kick_scale;
@@ -983,18 +1029,25 @@ impl Adhesion {
         self.rotation_steps = if resync { 0 } else { self.rotation_steps + 1 };
         let mut moved: f64 = 0.0;
         let anchor = self.neighbours.as_ref().map(|nb| nb.anchor.as_slice());
+        let read = !self.state_current;
         for (id, g) in self.grains.iter_mut().enumerate() {
             if !g.alive {
                 continue;
             }
             let f = self.forces.get(id).copied().unwrap_or([0.0; 3]);
-            let b = &mut bodies[g.body];
-            let (t, v, w) = (b.translation(), b.linvel(), b.angvel());
+            let (t, v, w) = if read {
+                let b = &bodies[g.body];
+                let (t, v) = (b.translation(), b.linvel());
+                ([t.x, t.y], [v.x, v.y], b.angvel())
+            } else {
+                let st = &self.scratch[id];
+                (st.pos, st.vel, st.spin)
+            };
             let (ax, ay) = (f[0] * scale / g.mass, f[1] * scale / g.mass);
             let aw = f[2] * scale / g.inertia;
-            let vel = [v.x + ax * dt, v.y + ay * dt];
+            let vel = [v[0] + ax * dt, v[1] + ay * dt];
             let spin = w + aw * dt;
-            let pos = [t.x + vel[0] * dt, t.y + vel[1] * dt];
+            let pos = [t[0] + vel[0] * dt, t[1] + vel[1] * dt];
             g.angle += spin * dt;
             let bad = if !(pos[0].is_finite() && pos[1].is_finite()) {
                 Some("position")
@@ -1014,9 +1067,6 @@ impl Adhesion {
                     seconds: None,
                 });
             }
-            b.set_linvel(Vector::new(vel[0], vel[1]), false);
-            b.set_angvel(spin, false);
-            b.set_translation(Vector::new(pos[0], pos[1]), false);
             if let Some(p0) = anchor.and_then(|a| a.get(id)) {
                 let (dx, dy) = (pos[0] - p0[0], pos[1] - p0[1]);
                 moved = moved.max(dx * dx + dy * dy);
@@ -1047,6 +1097,8 @@ impl Adhesion {
         }
         self.fresh = true;
         self.fresh_rotations = true;
+        self.state_current = true;
+        self.bodies_behind = true;
         Ok(())
     }
 
@@ -1123,25 +1175,31 @@ impl Adhesion {
             };
             (!self.is_bonded(a, b)).then_some((a, b))
         });
-        self.fastest_normal_speed_of(bodies, unbonded)
-    }
-
-    /// [`Adhesion::fastest_normal_speed`] with the neighbour list's pairs as
-    /// the unbonded pairs that may touch.
-    pub fn fastest_normal_speed_listed(&self, bodies: &RigidBodySet) -> f64 {
-        self.fastest_normal_speed_of(bodies, self.neighbour_pairs().iter().copied())
-    }
-
-    fn fastest_normal_speed_of(
-        &self,
-        bodies: &RigidBodySet,
-        unbonded: impl Iterator<Item = (GrainId, GrainId)>,
-    ) -> f64 {
         let state = |id: GrainId| {
             let b = &bodies[self.grains[id as usize].body];
             let (t, v) = (b.translation(), b.linvel());
             ([t.x, t.y], [v.x, v.y])
         };
+        self.fastest_normal_speed_of(state, unbonded)
+    }
+
+    /// [`Adhesion::fastest_normal_speed`] with the neighbour list's pairs as
+    /// the unbonded pairs that may touch.
+    /// The state is the plugin's record of the last step (see
+    /// [`Adhesion::advance_state`]).
+    pub fn fastest_normal_speed_listed(&self) -> f64 {
+        let state = |id: GrainId| {
+            let st = &self.scratch[id as usize];
+            (st.pos, st.vel)
+        };
+        self.fastest_normal_speed_of(state, self.neighbour_pairs().iter().copied())
+    }
+
+    fn fastest_normal_speed_of(
+        &self,
+        state: impl Fn(GrainId) -> ([f64; 2], [f64; 2]),
+        unbonded: impl Iterator<Item = (GrainId, GrainId)>,
+    ) -> f64 {
         let vn = |a: GrainId, b: GrainId| {
             let ((pa, va), (pb, vb)) = (state(a), state(b));
             let rel = [pb[0] - pa[0], pb[1] - pa[1]];

@@ -174,7 +174,8 @@ pub fn run_simulation(
     let every = control.ledger_every.max(1);
     let report_every = (total_steps / 200).max(1);
     let mut next_frame = 0;
-    for step in 0..=total_steps {
+    let mut step = 0;
+    loop {
         if step % every == 0 || step == total_steps {
             let l = sim.ledger();
             max_err = max_err.max(l.relative_error.abs());
@@ -191,9 +192,20 @@ pub fn run_simulation(
         if step % report_every == 0 {
             progress(step as f64 / total_steps as f64);
         }
-        if step < total_steps {
-            sim.step()?;
+        if step >= total_steps {
+            break;
         }
+        // on to the next step where something is recorded, in one call
+        let mut next = ((step / every + 1) * every)
+            .min((step / report_every + 1) * report_every)
+            .min(total_steps);
+        if let Some(&f) = frame_steps.get(next_frame) {
+            if f > step {
+                next = next.min(f);
+            }
+        }
+        sim.step_n(next - step)?;
+        step = next;
     }
     progress(1.0);
     Ok(RunOutput {

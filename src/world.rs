@@ -311,9 +311,24 @@ impl Simulation {
     /// (or the first step boundary at or after it).
     pub fn advance_to(&mut self, t_end: f64) -> Result<(), SimError> {
         let t = t_end / self.units().time;
+        self.adhesion.invalidate_state();
         while self.adhesion.time() < t - 1e-6 * self.dt {
-            self.step()?;
+            self.step_inner()?;
         }
+        self.adhesion.sync_bodies(&mut self.world.bodies);
+        Ok(())
+    }
+
+    /// `n` steps of [`Simulation::step`]. Between them the rapier bodies are
+    /// not updated (the neighbour-list pipeline keeps the state in the
+    /// plugin), which makes it cheaper than `n` calls of `step` for large
+    /// worlds; the bodies are up to date when it returns, as after `step`.
+    pub fn step_n(&mut self, n: u64) -> Result<(), SimError> {
+        self.adhesion.invalidate_state();
+        for _ in 0..n {
+            self.step_inner()?;
+        }
+        self.adhesion.sync_bodies(&mut self.world.bodies);
         Ok(())
     }
 
@@ -346,6 +361,12 @@ impl Simulation {
     /// distance follows the step. The forces are handed over with the
     /// variable-step leapfrog kick of [`Adhesion::apply_forces_between`].
     pub fn step(&mut self) -> Result<(), SimError> {
+        self.step_n(1)
+    }
+
+    /// [`Simulation::step`], leaving the rapier bodies behind the plugin's
+    /// state with the neighbour-list pipeline (the caller syncs them).
+    fn step_inner(&mut self) -> Result<(), SimError> {
         let adaptive = self.is_adaptive();
         let t_unit = self.adhesion.units().time;
         let listed = self.adhesion.skin().is_some();
@@ -353,7 +374,7 @@ impl Simulation {
         let h = self.dt;
         if listed {
             self.adhesion
-                .advance(&mut w.bodies, h)
+                .advance_state(&w.bodies, h)
                 .map_err(|e| e.with_time_unit(t_unit))?;
         } else {
             w.integration_parameters.dt = h;
@@ -366,7 +387,7 @@ impl Simulation {
         let mut next = self.dt_nominal;
         if adaptive {
             let v = if listed {
-                self.adhesion.fastest_normal_speed_listed(&w.bodies)
+                self.adhesion.fastest_normal_speed_listed()
             } else {
                 self.adhesion
                     .fastest_normal_speed(&w.bodies, &w.narrow_phase)
@@ -381,9 +402,11 @@ impl Simulation {
                 .min(by_speed)
                 .min(ADAPTIVE_GROWTH * self.dt_nominal);
             self.dt_nominal = next;
-            let vmax = self.adhesion.fastest_relative_speed(&w.bodies);
-            w.integration_parameters.normalized_prediction_distance =
-                2.0 * (self.pull_off_gap + 2.0 * vmax * next);
+            if !listed {
+                let vmax = self.adhesion.fastest_relative_speed(&w.bodies);
+                w.integration_parameters.normalized_prediction_distance =
+                    2.0 * (self.pull_off_gap + 2.0 * vmax * next);
+            }
         }
         if let Some(t_end) = self.horizon {
             let rest = t_end - self.adhesion.time();
@@ -392,6 +415,8 @@ impl Simulation {
             }
         }
         if self.adhesion.neighbours_stale() {
+            // rapier's collision pipeline reads the bodies: bring them up to date
+            self.adhesion.sync_bodies(&mut w.bodies);
             let pd = w.integration_parameters.normalized_prediction_distance;
             detect_collisions(w, &mut self.adhesion, pd);
         }

@@ -158,3 +158,23 @@ fn a_bad_skin_is_refused() {
         );
     }
 }
+
+/// `step_n(k)` keeps the state in the plugin between steps; it must give
+/// exactly what k calls of `step` give, and leave the bodies up to date.
+#[test]
+fn step_n_is_k_steps() {
+    let g = testbed::cluster_monomer(&ice(), 20, 1e-5, 5000.0, 3);
+    let mut a = sim(&g, Pipeline::default(), false);
+    let mut b = sim(&g, Pipeline::default(), false);
+    for _ in 0..3 {
+        for _ in 0..1500 {
+            a.step().unwrap();
+        }
+        b.step_n(1500).unwrap();
+        for id in 0..a.adhesion.grains().len() as u32 {
+            assert_eq!(a.grain_state(id), b.grain_state(id));
+        }
+        assert_eq!(a.ledger(), b.ledger());
+        assert_eq!(a.collision_detections(), b.collision_detections());
+    }
+}

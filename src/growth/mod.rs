@@ -640,9 +640,7 @@ fn settle_impact(
     let mut start = mark(sim);
     let check_every = 200;
     let finish = loop {
-        for _ in 0..check_every {
-            sim.step()?;
-        }
+        sim.step_n(check_every)?;
         let t = sim.time() - t0;
         if t >= settle.max_duration {
             break Finish::TimeLimit;
