@@ -6,8 +6,9 @@
 //! the other.
 //!
 //! Throughput is in grains: criterion's elements per second are body-steps
-//! per second. The clusters are BPCA aggregates bonded at the JKR
-//! equilibrium overlap (see `coag::testbed`), close to relaxed.
+//! per second (for `full_100_steps`, 100 steps per iteration). The clusters
+//! are BPCA aggregates bonded at the JKR equilibrium overlap (see
+//! `coag::testbed`), close to relaxed.
 //!
 //! `cargo bench --bench step`
 
@@ -40,16 +41,23 @@ fn steps(c: &mut Criterion) {
     g.measurement_time(Duration::from_secs(4));
     for n in [40usize, 1000, 10000] {
         let grains = testbed::relaxed_cluster(&ice(), n, 1e-5, 1);
-        g.throughput(Throughput::Elements(n as u64));
         if n == 10000 {
             g.sample_size(20);
         }
+        // runs step in batches of 100 (`step_n`, as the run loops do)
+        g.throughput(Throughput::Elements(100 * n as u64));
+        let mut s = sim(&grains, ModelOptions::default());
+        g.bench_function(format!("full_100_steps/{n}"), |b| {
+            b.iter(|| s.step_n(100).unwrap())
+        });
+        let mut s = sim_with(&grains, ModelOptions::default(), Pipeline::Rapier);
+        g.bench_function(format!("full_100_steps_rapier_pipeline/{n}"), |b| {
+            b.iter(|| s.step_n(100).unwrap())
+        });
+        // single steps (`step`: the bodies are synced after each)
+        g.throughput(Throughput::Elements(n as u64));
         let mut s = sim(&grains, ModelOptions::default());
         g.bench_function(format!("full/{n}"), |b| b.iter(|| s.step().unwrap()));
-        let mut s = sim_with(&grains, ModelOptions::default(), Pipeline::Rapier);
-        g.bench_function(format!("full_rapier_pipeline/{n}"), |b| {
-            b.iter(|| s.step().unwrap())
-        });
         let mut s = sim_with(&grains, ModelOptions::default(), Pipeline::Rapier);
         let dt = s.world.integration_parameters.dt;
         g.bench_function(format!("plugin_apply_forces/{n}"), |b| {
@@ -101,9 +109,6 @@ fn channels(c: &mut Criterion) {
                     .apply_forces_listed(&s.world.bodies, dt, dt)
                     .unwrap()
             })
-        });
-        g.bench_function(format!("full_step/{name}"), |b| {
-            b.iter(|| s.step().unwrap())
         });
     }
     g.finish();

@@ -758,6 +758,14 @@ impl Scene {
         if let Some(dt) = r.time_step.fixed {
             positive(dt).map_err(|e| err("run.time_step.fixed".into(), e))?;
         }
+        if let crate::world::Pipeline::NeighbourList { skin } = r.time_step.pipeline {
+            positive(skin).map_err(|e| {
+                err(
+                    "run.time_step.pipeline.skin".into(),
+                    format!("{e} (smallest grain radii)"),
+                )
+            })?;
+        }
         if r.ledger_every == 0 {
             return Err(err("run.ledger_every".into(), "must be at least 1".into()));
         }

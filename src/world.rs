@@ -132,6 +132,11 @@ pub enum SimError {
         index: usize,
         reason: String,
     },
+    /// A time-step control setting that cannot be used.
+    BadControl {
+        field: &'static str,
+        reason: String,
+    },
     Step(StepError),
 }
 
@@ -143,6 +148,7 @@ impl fmt::Display for SimError {
                 "time step {dt:e} s cannot resolve the contact: {reason}; use at most {limit:e} s or leave the step automatic"
             ),
             SimError::BadGrain { index, reason } => write!(f, "grain {index}: {reason}"),
+            SimError::BadControl { field, reason } => write!(f, "{field}: {reason}"),
             SimError::Step(e) => write!(f, "{e}"),
         }
     }
@@ -242,9 +248,11 @@ impl Simulation {
         }
         if let Pipeline::NeighbourList { skin } = control.pipeline {
             if !(skin > 0.0 && skin.is_finite()) {
-                return Err(SimError::BadGrain {
-                    index: 0,
-                    reason: format!("the neighbour-list skin must be positive, got {skin}"),
+                return Err(SimError::BadControl {
+                    field: "pipeline.skin",
+                    reason: format!(
+                        "the neighbour-list skin must be positive and finite, got {skin}"
+                    ),
                 });
             }
         }

@@ -153,7 +153,7 @@ fn a_bad_skin_is_refused() {
             .err()
             .expect("refused");
         assert!(
-            matches!(&e, SimError::BadGrain { reason, .. } if reason.contains("skin")),
+            matches!(&e, SimError::BadControl { field, .. } if field.contains("skin")),
             "{e}"
         );
     }
@@ -177,4 +177,44 @@ fn step_n_is_k_steps() {
         assert_eq!(a.ledger(), b.ledger());
         assert_eq!(a.collision_detections(), b.collision_detections());
     }
+}
+
+/// The pipeline is chosen in the scene file; a run with frames and ledger
+/// rows (the run loop steps in batches between records) gives the same
+/// summary with both pipelines.
+#[test]
+fn scene_chooses_the_pipeline() {
+    let scene = |pipeline: &str| {
+        format!(
+            r#"(
+        bodies: [
+            Grain((material: "ice", radius: 1e-5, position: (0.0, 0.0))),
+            Impactor((projectile: Grain(material: "ice", radius: 1e-5), target: 0, speed: 1500, impact_parameter: Fixed(1e-5))),
+        ],
+        run: (duration: 2e-8, snapshots: 3, ledger_every: 37, time_step: (pipeline: {pipeline})),
+    )"#
+        )
+    };
+    let mut summaries = Vec::new();
+    for p in ["rapier", "neighbour_list(skin: 0.3)"] {
+        let s = coag::scene::Scene::from_ron(&scene(p), None).expect("parses");
+        let control = s.run_control_at(0);
+        let expect = if p == "rapier" {
+            Pipeline::Rapier
+        } else {
+            Pipeline::NeighbourList { skin: 0.3 }
+        };
+        assert_eq!(control.time_step.pipeline, expect);
+        let out = coag::run::run(&s.resolve(None).unwrap(), &control, &mut |_| {}).unwrap();
+        assert_eq!(out.frames.len(), 3);
+        summaries.push(out.summary);
+    }
+    let (a, b) = (&summaries[0], &summaries[1]);
+    assert_eq!(a.steps, b.steps);
+    assert_eq!(
+        (a.new_contacts, a.broken_contacts, a.final_contacts),
+        (b.new_contacts, b.broken_contacts, b.final_contacts)
+    );
+    assert_eq!(a.new_contacts, 1, "the grains stick");
+    assert!((a.max_ledger_error - b.max_ledger_error).abs() < 1e-12);
 }

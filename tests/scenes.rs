@@ -276,6 +276,10 @@ const BAD: &[(&str, &str)] = &[
     ("no_bodies.ron", "field `bodies`: the scene has no grains"),
     ("forced_step_too_coarse.ron", "field `run.time_step.fixed`: time step 1e-9 s cannot resolve the contact"),
     ("negative_duration.ron", "field `run.duration`: must be a positive finite number"),
+    (
+        "zero_skin.ron",
+        "field `run.time_step.pipeline.skin`: must be a positive finite number, got 0",
+    ),
 ];
 
 #[test]
