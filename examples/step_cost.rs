@@ -71,4 +71,14 @@ fn main() {
         s * 1e9 / n as f64,
         n as f64 / s / 1e6
     );
+    if let Some(kb) = peak_resident_kb() {
+        println!("peak resident memory {:.1} MB", kb as f64 / 1024.0);
+    }
+}
+
+/// Peak resident set size (Linux: VmHWM of /proc/self/status), in kB.
+fn peak_resident_kb() -> Option<u64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
+    line.split_whitespace().nth(1)?.parse().ok()
 }
