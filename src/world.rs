@@ -358,13 +358,18 @@ impl Simulation {
         self.adhesion.units()
     }
 
-    /// One step: rapier's step with the forces of the current state, then the
-    /// contact forces of the new state (ready for the next step).
+    /// One step: the symplectic Euler step with the forces of the current
+    /// state (made by the plugin with the neighbour-list [`Pipeline`], by
+    /// rapier's `PhysicsPipeline::step` with [`Pipeline::Rapier`]), then the
+    /// contact forces of the new state (ready for the next step). Rapier's
+    /// bodies are up to date when it returns.
     ///
     /// With the adaptive controller the coming step is re-chosen from the new
     /// state: h = min(period / steps_per_period, overlap_fraction delta_c / v,
     /// 1.05 h_prev), with v the fastest normal speed of a bonded contact or
-    /// approach speed of a narrow-phase pair ([`Adhesion::fastest_normal_speed`]);
+    /// approach speed of an unbonded pair that may touch (on the neighbour
+    /// list, [`Adhesion::fastest_normal_speed_listed`], or in rapier's narrow
+    /// phase, [`Adhesion::fastest_normal_speed`]);
     /// it grows by at most 5 % a step and shrinks at once. The prediction
     /// distance follows the step. The forces are handed over with the
     /// variable-step leapfrog kick of [`Adhesion::apply_forces_between`].
