@@ -1,5 +1,5 @@
 //! Fig. 9: as Fig. 8 for silicate (quartz) grains.
-//! `cargo run --release --example fig09_velocity_sequence` (about a minute).
+//! `cargo run --release --example fig09_velocity_sequence` (about 30 s).
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     coag::figures::velocity_sequence(
         "fig09.ron",

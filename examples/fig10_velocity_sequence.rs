@@ -1,5 +1,5 @@
 //! Fig. 10: as Fig. 8 for ice grains of 1e-6 cm.
-//! `cargo run --release --example fig10_velocity_sequence` (a few minutes).
+//! `cargo run --release --example fig10_velocity_sequence` (about a second).
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     coag::figures::velocity_sequence(
         "fig10.ron",
