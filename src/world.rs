@@ -605,7 +605,18 @@ impl Simulation {
         configure(&mut world.integration_parameters, dt, pd);
         set_skin(&mut self.adhesion, control);
         detect_collisions(world, &mut self.adhesion, pd);
+        // the coming steps follow the new step (not the one resolved at the
+        // start), and the adaptive limits the grains now present
         self.dt = dt;
+        self.dt_nominal = dt;
+        self.control = *control;
+        self.by_period =
+            self.adhesion.shortest_period().unwrap_or(f64::INFINITY) / control.steps_per_period;
+        self.smallest_dc = self
+            .adhesion
+            .smallest_critical_displacement()
+            .unwrap_or(f64::INFINITY);
+        self.pull_off_gap = self.adhesion.largest_pull_off_gap();
         self.apply_forces(dt, dt)?;
         let l0 = self.ledger_model();
         self.initial_total = l0.0 + l0.1 + l0.2.total() + l0.3.total();

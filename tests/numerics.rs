@@ -160,3 +160,42 @@ fn a_short_study_runs_the_ladder_and_the_controllers() {
     assert!(s.orders.iter().any(|o| o.measure == "position"));
     assert!(s.table().contains("observed orders"));
 }
+
+/// A grain added to a running simulation sets the step of the grains now
+/// present, and the steps after it keep that step: a smaller, faster grain
+/// shortens it for good, as a simulation built with it from the start has.
+#[test]
+fn added_grain_sets_the_step_for_the_steps_that_follow() {
+    let big = GrainInit {
+        material: 0,
+        radius: 3e-6,
+        position: [0.0, 0.0],
+        velocity: [0.0, 0.0],
+        spin: 0.0,
+        tag: 0,
+    };
+    let small = GrainInit {
+        radius: 2e-6,
+        position: [1e-5, 0.0],
+        velocity: [-700.0, 0.0],
+        tag: 1,
+        ..big.clone()
+    };
+    let control = TimeStepControl {
+        overlap_fraction: 0.02,
+        ..TimeStepControl::default()
+    };
+    let mut s = sim(std::slice::from_ref(&big), control);
+    let alone = s.time_step();
+    for _ in 0..10 {
+        s.step().unwrap();
+    }
+    s.add_grain(&small, &control).unwrap();
+    let both = sim(&[big, small], control).time_step();
+    assert!(both < 0.9 * alone, "the pair needs a shorter step");
+    assert_eq!(s.time_step(), both);
+    for _ in 0..10 {
+        s.step().unwrap();
+        assert_eq!(s.time_step(), both, "the step reverted");
+    }
+}
