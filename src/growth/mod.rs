@@ -107,28 +107,31 @@
 //! | seed | run | hull | gyration | contacts |
 //! |---|---|---|---|---|
 //! | 19 | hit and stick (BPCA, no physics) | 64.4 % | 67.1 % | 305 |
-//! | 19 | low velocity | 62.8 % | 65.8 % | 319 |
-//! | 19 | turbulent | 53.8 % | 49.1 % | 385 |
-//! | 19 | turbulent, [`PairForm::LessCoupled`] | 55.4 % | 47.4 % | 403 |
-//! | 20 | hit and stick | 57.6 % | 58.2 % | |
-//! | 20 | low velocity | 58.6 % | 55.7 % | 316 |
-//! | 20 | turbulent | 51.5 % | 52.5 % | 377 |
+//! | 19 | low velocity | 64.2 % | 66.1 % | 316 |
+//! | 19 | turbulent | 55.6 % | 49.6 % | 377 |
+//! | 19 | turbulent, [`PairForm::LessCoupled`] | 56.7 % | 51.5 % | 398 |
+//! | 20 | hit and stick | 57.6 % | 58.2 % | 304 |
+//! | 20 | low velocity | 59.6 % | 56.6 % | 316 |
+//! | 20 | turbulent | 52.6 % | 52.6 % | 373 |
 //!
 //! Over 8 seeds, BPCA of this distribution has a hull porosity of 62 +- 2 %
 //! at 300 grains (66 % at 1000). No grain bounced or was lost (the less
-//! coupled run broke 2 contacts, the others none). The low-speed
-//! runs kept the hit-and-stick network (no contact broke; 20 and 17 extra
-//! contacts from grains rolling into a neighbour). In the turbulent runs
-//! (speeds 80 - 1110 cm/s, 80 % of them 490 - 850 cm/s) 37 % of the impacts
+//! coupled run broke 2 contacts, the others none). The low-speed runs kept
+//! the hit-and-stick network (no contact broke; 17 extra contacts in each
+//! from grains rolling into a neighbour). In the turbulent runs (speeds 83 -
+//! 1109 cm/s, 80 % of them 490 - 850 cm/s) 36 % and 40 % of the impacts
 //! restructured the aggregate, but the few largest grains did most of it
-//! (seed 20 in parentheses): the 5 (4) impacts of grains above 0.15 micron, at 2.6 - 32 E_roll, made
-//! 28 of 53 (16 of 43) of the contacts between grains already in the
-//! aggregate and moved grains by up to 10 (21) radii; intermediate grains
-//! (0.06 - 0.16 micron, up to a few E_roll) restructured in 20 of 27 (19 of
-//! 27) impacts, those that did with on average more smaller grains at the
-//! site (4.8 against 2.7, and 12 against 6 for seed 19; small samples).
-//! Wall time, one core per run on two shared cores: 21 and 24 min (seed 19),
-//! 21 and 24 min (seed 20), 30 min (less coupled); 1.2e7 - 1.6e7 steps per run.
+//! (seed 20 in parentheses): the 5 (4) impacts of grains above 0.15 micron,
+//! at 2.6 - 32 E_roll, made 22 of 46 (18 of 40) of the contacts between
+//! grains already in the aggregate and moved grains by up to 11 (27) radii;
+//! intermediate grains (0.06 - 0.16 micron, up to a few E_roll) restructured
+//! in 22 of 30 (20 of 29) impacts, those that did with on average more
+//! smaller grains at the site (6.8 against 0.9; 5.2 against 4.3 for seed 20;
+//! small samples). These runs are chaotic: a change of the arithmetic at the
+//! rounding level (e.g. another JKR inversion) gives other aggregates with
+//! the same statistics (an earlier version gave 62.8 % and 53.8 % for seed 19).
+//! Wall time, one core per run on two cores: 2 and 2.4 min (seed 19), 1.9
+//! and 2.3 min (seed 20), 3.2 min (less coupled); 1.1e7 - 1.6e7 steps per run.
 
 pub mod plan;
 pub mod report;
