@@ -342,7 +342,7 @@ pub fn collected(categories: &[Category]) -> Res<Vec<(String, Vec<Onset>)>> {
     let dir = out_dir("fig17")?;
     let files = plot::save_svg_and_png(
         dir.join("fig17"),
-        (1100, 900),
+        (1100, 1000),
         &CollectedFigure { rows: &rows },
     )?;
     eprintln!("wrote {} and {}", files.0.display(), files.1.display());
@@ -371,6 +371,19 @@ impl Figure for CollectedFigure<'_> {
             "maximum compression",
             "catastrophic disruption",
         ];
+        // the key: category number, marker colour and name, two columns
+        let key_lines = self.rows.len().div_ceil(2) as u32;
+        let (rest, key) = rest.split_vertically(rest.dim_in_pixel().1 - 18 * key_lines - 24);
+        let half = key.dim_in_pixel().0 as i32 / 2;
+        for (k, (name, _)) in self.rows.iter().enumerate() {
+            let (x, y) = (70 + half * (k % 2) as i32, 18 + 18 * (k / 2) as i32);
+            key.draw(&TriangleMarker::new(
+                (x, y + 7),
+                6,
+                PALETTE[k % PALETTE.len()].filled(),
+            ))?;
+            plot::draw_text(&key, &format!("{}: {name}", k + 1), (x + 12, y), 12)?;
+        }
         let panels = rest.split_evenly((procs.len(), 1));
         let n = self.rows.len().max(1) as f64;
         for (p, area) in procs.iter().zip(panels.iter()) {
