@@ -121,7 +121,8 @@ pub struct Grain {
     pub mass: f64,
     pub inertia: f64,
     /// Body angle, integrated by the plugin as theta += omega dt with the same
-    /// omega rapier uses for the step (rapier's own rotation is linearised).
+    /// omega as the step (rapier's own rotation is linearised, and not
+    /// advanced at all with the neighbour list).
     pub angle: f64,
     /// A user label (origin: target, impactor, ...).
     pub tag: u32,
