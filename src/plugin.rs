@@ -1050,24 +1050,7 @@ impl Adhesion {
             let spin = w + aw * dt;
             let pos = [t[0] + vel[0] * dt, t[1] + vel[1] * dt];
             g.angle += spin * dt;
-            let bad = if !(pos[0].is_finite() && pos[1].is_finite()) {
-                Some("position")
-            } else if !(vel[0].is_finite() && vel[1].is_finite()) {
-                Some("velocity")
-            } else if !spin.is_finite() {
-                Some("spin")
-            } else {
-                None
-            };
-            if let Some(what) = bad {
-                return Err(StepError::NonFinite {
-                    grain: id as GrainId,
-                    tag: g.tag,
-                    time: self.time,
-                    what,
-                    seconds: None,
-                });
-            }
+            check_state(id as GrainId, g.tag, self.time, pos, vel, spin)?;
             if let Some(p0) = anchor.and_then(|a| a.get(id)) {
                 let (dx, dy) = (pos[0] - p0[0], pos[1] - p0[1]);
                 moved = moved.max(dx * dx + dy * dy);
@@ -1322,26 +1305,8 @@ impl Adhesion {
             }
             let w = b.angvel();
             g.angle += w * dt;
-            let t = b.translation();
-            let v = b.linvel();
-            let bad = if !(t.x.is_finite() && t.y.is_finite()) {
-                Some("position")
-            } else if !(v.x.is_finite() && v.y.is_finite()) {
-                Some("velocity")
-            } else if !w.is_finite() {
-                Some("spin")
-            } else {
-                None
-            };
-            if let Some(what) = bad {
-                return Err(StepError::NonFinite {
-                    grain: id as GrainId,
-                    tag: g.tag,
-                    time: self.time,
-                    what,
-                    seconds: None,
-                });
-            }
+            let (t, v) = (b.translation(), b.linvel());
+            check_state(id as GrainId, g.tag, self.time, [t.x, t.y], [v.x, v.y], w)?;
         }
         Ok(())
     }
@@ -1458,6 +1423,34 @@ impl Adhesion {
     pub fn prediction_distance(&self, bodies: &RigidBodySet, dt: f64) -> f64 {
         2.0 * (self.largest_pull_off_gap() + 2.0 * self.fastest_relative_speed(bodies) * dt)
     }
+}
+
+/// An error naming grain `grain` if its position, velocity or spin is not finite.
+#[inline]
+fn check_state(
+    grain: GrainId,
+    tag: u32,
+    time: f64,
+    pos: [f64; 2],
+    vel: [f64; 2],
+    spin: f64,
+) -> Result<(), StepError> {
+    let what = if !(pos[0].is_finite() && pos[1].is_finite()) {
+        "position"
+    } else if !(vel[0].is_finite() && vel[1].is_finite()) {
+        "velocity"
+    } else if !spin.is_finite() {
+        "spin"
+    } else {
+        return Ok(());
+    };
+    Err(StepError::NonFinite {
+        grain,
+        tag,
+        time,
+        what,
+        seconds: None,
+    })
 }
 
 #[inline]
