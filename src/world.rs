@@ -233,18 +233,8 @@ impl Simulation {
         }
         let mut world = PhysicsWorld::new();
         world.gravity = Vector::ZERO;
-        let (l, v, w) = (units.length, units.velocity(), units.angular_velocity());
         for g in grains {
-            adhesion.insert_grain(
-                &mut world.bodies,
-                &mut world.colliders,
-                g.material,
-                g.radius / l,
-                [g.position[0] / l, g.position[1] / l],
-                [g.velocity[0] / v, g.velocity[1] / v],
-                g.spin / w,
-                g.tag,
-            );
+            insert_cgs(&mut adhesion, &mut world, g);
         }
         if let Pipeline::NeighbourList { skin } = control.pipeline {
             if !(skin > 0.0 && skin.is_finite()) {
@@ -263,21 +253,15 @@ impl Simulation {
         // populate the narrow phase (and the neighbour list) for the first step
         set_skin(&mut adhesion, control);
         detect_collisions(&mut world, &mut adhesion, pd);
-        let by_period =
-            adhesion.shortest_period().unwrap_or(f64::INFINITY) / control.steps_per_period;
-        let smallest_dc = adhesion
-            .smallest_critical_displacement()
-            .unwrap_or(f64::INFINITY);
-        let pull_off_gap = adhesion.largest_pull_off_gap();
         let mut sim = Simulation {
             world,
             adhesion,
             dt,
             dt_nominal: dt,
             control: *control,
-            by_period,
-            smallest_dc,
-            pull_off_gap,
+            by_period: f64::INFINITY,
+            smallest_dc: f64::INFINITY,
+            pull_off_gap: 0.0,
             horizon: None,
             initial_total: 0.0,
             initial_kinetic: 0.0,
@@ -289,13 +273,29 @@ impl Simulation {
             Scheme::SymplecticEuler => dt,
             Scheme::VelocityVerlet => 0.0,
         };
+        sim.update_limits();
         let t_unit = sim.units().time;
         sim.apply_forces(dt_prev, dt)
             .map_err(|e| e.with_time_unit(t_unit))?;
-        let l0 = sim.ledger_model();
-        sim.initial_total = l0.0 + l0.1 + l0.2.total() + l0.3.total();
-        sim.initial_kinetic = l0.0 + l0.1;
+        sim.rebase_ledger();
         Ok(sim)
+    }
+
+    /// The adaptive controller's limits for the grains present: period /
+    /// steps_per_period, the smallest delta_c, the largest pull-off gap.
+    fn update_limits(&mut self) {
+        let a = &self.adhesion;
+        self.by_period =
+            a.shortest_period().unwrap_or(f64::INFINITY) / self.control.steps_per_period;
+        self.smallest_dc = a.smallest_critical_displacement().unwrap_or(f64::INFINITY);
+        self.pull_off_gap = a.largest_pull_off_gap();
+    }
+
+    /// Makes the current state the ledger's initial state.
+    fn rebase_ledger(&mut self) {
+        let l0 = self.ledger_model();
+        self.initial_total = l0.0 + l0.1 + l0.2.total() + l0.3.total();
+        self.initial_kinetic = l0.0 + l0.1;
     }
 
     /// The time-step control in use.
@@ -578,19 +578,8 @@ impl Simulation {
     ) -> Result<GrainId, SimError> {
         let index = self.adhesion.grains().len();
         check_grain(index, grain, self.adhesion.materials().len())?;
-        let u = *self.units();
-        let (l, v, w) = (u.length, u.velocity(), u.angular_velocity());
         let world = &mut self.world;
-        let id = self.adhesion.insert_grain(
-            &mut world.bodies,
-            &mut world.colliders,
-            grain.material,
-            grain.radius / l,
-            [grain.position[0] / l, grain.position[1] / l],
-            [grain.velocity[0] / v, grain.velocity[1] / v],
-            grain.spin / w,
-            grain.tag,
-        );
+        let id = insert_cgs(&mut self.adhesion, world, grain);
         let dt = match resolve_time_step(&self.adhesion, &world.bodies, control) {
             Ok(dt) => dt,
             Err(e) => {
@@ -610,19 +599,27 @@ impl Simulation {
         self.dt = dt;
         self.dt_nominal = dt;
         self.control = *control;
-        self.by_period =
-            self.adhesion.shortest_period().unwrap_or(f64::INFINITY) / control.steps_per_period;
-        self.smallest_dc = self
-            .adhesion
-            .smallest_critical_displacement()
-            .unwrap_or(f64::INFINITY);
-        self.pull_off_gap = self.adhesion.largest_pull_off_gap();
+        self.update_limits();
         self.apply_forces(dt, dt)?;
-        let l0 = self.ledger_model();
-        self.initial_total = l0.0 + l0.1 + l0.2.total() + l0.3.total();
-        self.initial_kinetic = l0.0 + l0.1;
+        self.rebase_ledger();
         Ok(id)
     }
+}
+
+/// Inserts a grain given in cgs into the plugin and the world (model units).
+fn insert_cgs(adhesion: &mut Adhesion, world: &mut PhysicsWorld, g: &GrainInit) -> GrainId {
+    let u = *adhesion.units();
+    let (l, v, w) = (u.length, u.velocity(), u.angular_velocity());
+    adhesion.insert_grain(
+        &mut world.bodies,
+        &mut world.colliders,
+        g.material,
+        g.radius / l,
+        [g.position[0] / l, g.position[1] / l],
+        [g.velocity[0] / v, g.velocity[1] / v],
+        g.spin / w,
+        g.tag,
+    )
 }
 
 /// Switches the plugin to the neighbour list of `control`, with the skin in
