@@ -48,9 +48,9 @@
 
 use crate::aggregate::{Aggregate, Generator, Grain as AggGrain, ShapeStats, CONTACT_TOLERANCE};
 use crate::contact::normal::overlap_ratio;
-use crate::contact::{ModelOptions, PullOff};
+use crate::contact::ModelOptions;
 use crate::impact::{Aim, ImpactError, ImpactParameter, Placement, Shot};
-use crate::material::{ContactMaterial, Material, ANGSTROM};
+use crate::material::{ContactMaterial, Material};
 use crate::relax::{relax, RelaxReport, RelaxSettings};
 use crate::world::{GrainInit, TimeStepControl};
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
@@ -268,55 +268,9 @@ pub struct GrainSpec {
     pub tag: u32,
 }
 
-/// Physics switches (cgs).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct Physics {
-    pub rolling: bool,
-    /// Reference-point slip beyond xi_crit.
-    pub rolling_slip: bool,
-    /// Critical rolling displacement xi_crit (cm); default 1 Å.
-    pub xi_crit: f64,
-    /// The (a/a0)^(3/2) factor of the rolling torque, eq. (11).
-    pub rolling_contact_radius_factor: bool,
-    pub sliding: bool,
-    /// Reference-point slip beyond F_fric of eq. (20).
-    pub sliding_slip: bool,
-    /// Normal damping: viscoelastic relaxation time A (s) of
-    /// [`crate::contact::damping`]; `None` (default): no damping.
-    pub damping_time: Option<f64>,
-    pub pull_off: PullOff,
-}
-
-impl Default for Physics {
-    fn default() -> Self {
-        Physics {
-            rolling: true,
-            rolling_slip: true,
-            xi_crit: ANGSTROM,
-            rolling_contact_radius_factor: true,
-            sliding: true,
-            sliding_slip: true,
-            damping_time: None,
-            pull_off: PullOff::Displacement,
-        }
-    }
-}
-
-impl Physics {
-    pub fn options(&self) -> ModelOptions {
-        ModelOptions {
-            pull_off: self.pull_off,
-            rolling: self.rolling,
-            rolling_slip: self.rolling_slip,
-            xi_crit: self.xi_crit,
-            rolling_contact_radius_factor: self.rolling_contact_radius_factor,
-            sliding: self.sliding,
-            sliding_slip: self.sliding_slip,
-            damping_time: self.damping_time,
-        }
-    }
-}
+/// Physics switches (cgs): the sub-model options of [`crate::contact`],
+/// read from the scene's `physics` field.
+pub type Physics = ModelOptions;
 
 /// Run control.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -823,7 +777,7 @@ impl Scene {
                 ),
             ));
         }
-        let options = p.options();
+        let options = *p;
         // relaxation has its own automatic step (a forced run step is checked
         // against the run's speeds when the simulation is built)
         let control = &TimeStepControl {

@@ -61,15 +61,18 @@ pub struct PairModel {
     pub critical_roll_rotation: [f64; 2],
 }
 
-/// Switches and parameters of the sub-models.
+/// Switches and parameters of the sub-models, in the unit system of their
+/// user (cgs in scene files and for [`crate::world::Simulation`]). In a
+/// scene file every field may be left out (the default below).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
 pub struct ModelOptions {
     pub pull_off: PullOff,
     /// Rolling spring on.
     pub rolling: bool,
     /// Rolling slip beyond xi_crit (only with `rolling`).
     pub rolling_slip: bool,
-    /// xi_crit (length unit of the model).
+    /// Critical rolling displacement xi_crit; default 1 Å.
     pub xi_crit: f64,
     /// Whether k_r carries the (a/a0)^(3/2) factor of eq. (11).
     pub rolling_contact_radius_factor: bool,
@@ -77,7 +80,7 @@ pub struct ModelOptions {
     pub sliding: bool,
     /// Sliding slip beyond F_fric (only with `sliding`).
     pub sliding_slip: bool,
-    /// Viscoelastic relaxation time A (time unit of the model); `None`: no damping.
+    /// Viscoelastic relaxation time A of [`damping`]; `None` (default): no damping.
     pub damping_time: Option<f64>,
 }
 

@@ -259,7 +259,7 @@ impl GrowthScene {
             material,
             sizes,
             plan,
-            options: p.options(),
+            options: *p,
         })
     }
 }
