@@ -80,6 +80,17 @@ pub struct LedgerRow {
     pub broken: usize,
 }
 
+impl LedgerRow {
+    /// The row of the simulation's current state.
+    pub fn now(sim: &Simulation) -> LedgerRow {
+        LedgerRow {
+            ledger: sim.ledger(),
+            contacts: sim.adhesion.contacts().len(),
+            broken: sim.adhesion.broken_contacts().len(),
+        }
+    }
+}
+
 /// Connected components (grain index lists) of `n` grains linked by `contacts`,
 /// ordered by size, largest first (ties by lowest index).
 pub fn fragments(
@@ -177,13 +188,9 @@ pub fn run_simulation(
     let mut step = 0;
     loop {
         if step % every == 0 || step == total_steps {
-            let l = sim.ledger();
-            max_err = max_err.max(l.relative_error.abs());
-            series.push(LedgerRow {
-                ledger: l,
-                contacts: sim.adhesion.contacts().len(),
-                broken: sim.adhesion.broken_contacts().len(),
-            });
+            let row = LedgerRow::now(sim);
+            max_err = max_err.max(row.ledger.relative_error.abs());
+            series.push(row);
         }
         while next_frame < frame_steps.len() && frame_steps[next_frame] == step {
             frames.push(frame(sim));
@@ -243,13 +250,9 @@ fn run_adaptive(
         let t = sim.time();
         let done = t >= t_end - 1e-6 * sim.time_step();
         if step % every == 0 || done {
-            let l = sim.ledger();
-            max_err = max_err.max(l.relative_error.abs());
-            series.push(LedgerRow {
-                ledger: l,
-                contacts: sim.adhesion.contacts().len(),
-                broken: sim.adhesion.broken_contacts().len(),
-            });
+            let row = LedgerRow::now(sim);
+            max_err = max_err.max(row.ledger.relative_error.abs());
+            series.push(row);
         }
         while next_frame < frame_times.len() && (t >= frame_times[next_frame] || done) {
             frames.push(frame(sim));

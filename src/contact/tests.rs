@@ -329,3 +329,27 @@ fn driven_sliding_dissipates_friction_times_distance() {
         "{dissipated:e} vs {want:e}"
     );
 }
+
+/// The series of the slips and body rotations against libm: (cos, sin) of
+/// angles up to 1e-3 rad (series) and beyond (exact), and the small-angle
+/// atan2 on both sides of its series range.
+#[test]
+fn small_rotations_match_libm() {
+    for k in -2000..=2000 {
+        let phi = 1.2e-3 * k as f64 / 2000.0;
+        let r = rotation_by(phi);
+        assert!((r[0] - phi.cos()).abs() <= 2.3e-16, "cos at {phi}");
+        assert!(
+            (r[1] - phi.sin()).abs() <= 2.3e-16 * phi.abs().max(1e-300),
+            "sin at {phi}"
+        );
+        for c in [1.0f64, 0.3, -0.5] {
+            let s = phi * c.abs();
+            let a = super::small_angle(s, c);
+            assert!(
+                (a - s.atan2(c)).abs() <= 4.5e-16 * s.atan2(c).abs().max(1e-300),
+                "atan2({s}, {c})"
+            );
+        }
+    }
+}
