@@ -5,7 +5,7 @@
 //! over these functions.
 
 use crate::experiment::SceneSweep;
-use crate::onset::{onsets, Onset};
+use crate::onset::{onsets, Onset, PROCESSES};
 use crate::picture::{frame_picture, frames_view, save_row};
 use crate::plot::{self, Axes, Figure, PlotResult, PALETTE};
 use crate::run::{self, Frame};
@@ -315,15 +315,8 @@ pub fn collected(categories: &[Category]) -> Res<Vec<(String, Vec<Onset>)>> {
         ));
     }
     println!("Fig. 17: onset energy / critical energy (recipe's factor in brackets; '-' not reached on the grid)");
-    let procs = [
-        "sticking",
-        "visible restructuring",
-        "monomer loss",
-        "maximum compression",
-        "catastrophic disruption",
-    ];
     print!("{:<46}", "category");
-    for p in procs {
+    for p in PROCESSES {
         print!(" {p:>24}");
     }
     println!();
@@ -364,13 +357,7 @@ impl Figure for CollectedFigure<'_> {
             (12, 10),
             20,
         )?;
-        let procs = [
-            "sticking",
-            "visible restructuring",
-            "monomer loss",
-            "maximum compression",
-            "catastrophic disruption",
-        ];
+
         // the key: category number, marker colour and name, two columns
         let key_lines = self.rows.len().div_ceil(2) as u32;
         let (rest, key) = rest.split_vertically(rest.dim_in_pixel().1 - 18 * key_lines - 24);
@@ -384,9 +371,9 @@ impl Figure for CollectedFigure<'_> {
             ))?;
             plot::draw_text(&key, &format!("{}: {name}", k + 1), (x + 12, y), 12)?;
         }
-        let panels = rest.split_evenly((procs.len(), 1));
+        let panels = rest.split_evenly((PROCESSES.len(), 1));
         let n = self.rows.len().max(1) as f64;
-        for (p, area) in procs.iter().zip(panels.iter()) {
+        for (p, area) in PROCESSES.iter().zip(panels.iter()) {
             let axes = Axes {
                 label_size: 11,
                 title_size: 14,

@@ -20,6 +20,15 @@ use crate::recipe::{Column, Recipe};
 use crate::sweep::{max_compression, SweepRecord};
 use serde::{Deserialize, Serialize};
 
+/// The five processes of section 4 whose onsets [`onsets`] returns, in its order.
+pub const PROCESSES: [&str; 5] = [
+    "sticking",
+    "visible restructuring",
+    "monomer loss",
+    "maximum compression",
+    "catastrophic disruption",
+];
+
 /// One process's onset in a sweep.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Onset {
@@ -66,7 +75,7 @@ pub fn onsets(records: &[SweepRecord], recipe: &Recipe) -> Vec<Onset> {
         };
     vec![
         make(
-            "sticking",
+            PROCESSES[0],
             stick_v,
             true,
             recipe.first.E_stick,
@@ -74,7 +83,7 @@ pub fn onsets(records: &[SweepRecord], recipe: &Recipe) -> Vec<Onset> {
             1.0,
         ),
         make(
-            "visible restructuring",
+            PROCESSES[1],
             first_v(&|x| x.outcome.visible_restructuring),
             false,
             t.E_roll,
@@ -82,7 +91,7 @@ pub fn onsets(records: &[SweepRecord], recipe: &Recipe) -> Vec<Onset> {
             5.0,
         ),
         make(
-            "monomer loss",
+            PROCESSES[2],
             first_v(&|x| x.outcome.monomer_loss),
             false,
             n_c * t.E_break,
@@ -90,7 +99,7 @@ pub fn onsets(records: &[SweepRecord], recipe: &Recipe) -> Vec<Onset> {
             if small { 0.3 } else { 3.0 },
         ),
         make(
-            "maximum compression",
+            PROCESSES[3],
             max_compression(records),
             false,
             n_c * t.E_roll,
@@ -98,7 +107,7 @@ pub fn onsets(records: &[SweepRecord], recipe: &Recipe) -> Vec<Onset> {
             1.0,
         ),
         make(
-            "catastrophic disruption",
+            PROCESSES[4],
             first_v(&|x| x.outcome.catastrophic_disruption),
             false,
             n_c * t.E_break,
