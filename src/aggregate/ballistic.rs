@@ -14,7 +14,8 @@
 //! IEEE-754 f64 and the same libm.
 
 use super::{
-    check_radius, overlap_checked, Aggregate, AggregateError, Grain, OverlapFn, SizeDistribution,
+    check_radius, enclosing_radius, mass_centre, overlap_checked, Aggregate, AggregateError, Grain,
+    OverlapFn, SizeDistribution,
 };
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -82,24 +83,6 @@ pub fn first_touch(
         }
     }
     Ok(best)
-}
-
-fn mass_centre(grains: &[Grain]) -> [f64; 2] {
-    let (mut m, mut x, mut y) = (0.0, 0.0, 0.0);
-    for g in grains {
-        let w = g.radius.powi(3);
-        m += w;
-        x += w * g.position[0];
-        y += w * g.position[1];
-    }
-    [x / m, y / m]
-}
-
-fn enclosing_radius(grains: &[Grain], c: [f64; 2]) -> f64 {
-    grains
-        .iter()
-        .map(|g| super::distance(g.position, c) + g.radius)
-        .fold(0.0, f64::max)
 }
 
 fn check_count(name: &str, n: usize, min: usize) -> Result<(), AggregateError> {

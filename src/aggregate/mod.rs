@@ -244,6 +244,26 @@ pub(crate) fn distance(a: [f64; 2], b: [f64; 2]) -> f64 {
     (a[0] - b[0]).hypot(a[1] - b[1])
 }
 
+/// Mass centre of grains (mass ~ r^3).
+pub fn mass_centre(grains: &[Grain]) -> [f64; 2] {
+    let (mut m, mut x, mut y) = (0.0, 0.0, 0.0);
+    for g in grains {
+        let w = g.radius.powi(3);
+        m += w;
+        x += w * g.position[0];
+        y += w * g.position[1];
+    }
+    [x / m, y / m]
+}
+
+/// Radius of the smallest circle about `c` that encloses every grain.
+pub fn enclosing_radius(grains: &[Grain], c: [f64; 2]) -> f64 {
+    grains
+        .iter()
+        .map(|g| distance(g.position, c) + g.radius)
+        .fold(0.0, f64::max)
+}
+
 pub(crate) fn check_radius(name: &str, r: f64) -> Result<(), AggregateError> {
     if !r.is_finite() {
         Err(AggregateError::new(

@@ -25,7 +25,9 @@
 //! lines of the hit-and-stick aggregate, which never turns.
 
 use crate::aggregate::ballistic::first_touch;
-use crate::aggregate::{distance, Aggregate, AggregateError, Grain, OverlapFn, SizeDistribution};
+use crate::aggregate::{
+    enclosing_radius, mass_centre, Aggregate, AggregateError, Grain, OverlapFn, SizeDistribution,
+};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
@@ -117,10 +119,7 @@ impl ImpactPlan {
     ) -> Result<Hit, AggregateError> {
         let radius = self.radii[k];
         let o = mass_centre(target);
-        let reach = target
-            .iter()
-            .map(|g| distance(g.position, o) + g.radius)
-            .fold(0.0, f64::max);
+        let reach = enclosing_radius(target, o);
         for (candidate, aim) in self.aims(k).take(MAX_CANDIDATES).enumerate() {
             let (s, c) = (aim.phi + orientation).sin_cos();
             let u = [c, s];
@@ -197,22 +196,10 @@ impl Hit {
     }
 }
 
-/// Mass centre of grains (mass ~ r^3).
-pub fn mass_centre(grains: &[Grain]) -> [f64; 2] {
-    let (mut m, mut x, mut y) = (0.0, 0.0, 0.0);
-    for g in grains {
-        let w = g.radius.powi(3);
-        m += w;
-        x += w * g.position[0];
-        y += w * g.position[1];
-    }
-    [x / m, y / m]
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::aggregate::{touching, CONTACT_TOLERANCE};
+    use crate::aggregate::{distance, touching, CONTACT_TOLERANCE};
 
     #[test]
     fn aims_of_an_impact_do_not_depend_on_other_impacts() {
