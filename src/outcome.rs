@@ -341,17 +341,18 @@ pub fn max_nonrigid_displacement(a: &Frame, b: &Frame, grains: &[GrainId]) -> f6
         ca[k] /= m;
         cb[k] /= m;
     }
+    // positions about the two mass centres
+    let centred = |g: GrainId| {
+        let (pa, pb) = (a.grains[g as usize].position, b.grains[g as usize].position);
+        (
+            [pa[0] - ca[0], pa[1] - ca[1]],
+            [pb[0] - cb[0], pb[1] - cb[1]],
+        )
+    };
     // optimal rotation angle: atan2(sum w (p x q), sum w (p . q))
     let (mut s, mut c) = (0.0, 0.0);
     for &g in grains {
-        let p = [
-            a.grains[g as usize].position[0] - ca[0],
-            a.grains[g as usize].position[1] - ca[1],
-        ];
-        let q = [
-            b.grains[g as usize].position[0] - cb[0],
-            b.grains[g as usize].position[1] - cb[1],
-        ];
+        let (p, q) = centred(g);
         s += w(g) * (p[0] * q[1] - p[1] * q[0]);
         c += w(g) * (p[0] * q[0] + p[1] * q[1]);
     }
@@ -360,14 +361,7 @@ pub fn max_nonrigid_displacement(a: &Frame, b: &Frame, grains: &[GrainId]) -> f6
     grains
         .iter()
         .map(|&g| {
-            let p = [
-                a.grains[g as usize].position[0] - ca[0],
-                a.grains[g as usize].position[1] - ca[1],
-            ];
-            let q = [
-                b.grains[g as usize].position[0] - cb[0],
-                b.grains[g as usize].position[1] - cb[1],
-            ];
+            let (p, q) = centred(g);
             let r = [ct * p[0] - st * p[1], st * p[0] + ct * p[1]];
             ((q[0] - r[0]).powi(2) + (q[1] - r[1]).powi(2)).sqrt() / a.grains[g as usize].radius
         })

@@ -215,7 +215,23 @@ struct PairClass<'a> {
     gamma12: f64,
 }
 
-impl PairClass<'_> {
+impl<'a> PairClass<'a> {
+    /// The class of grains `gi` and `gj`.
+    fn of(
+        materials: &'a [Material],
+        gi: &GrainInit,
+        gj: &GrainInit,
+        gamma12: &dyn Fn(u32, u32) -> f64,
+    ) -> PairClass<'a> {
+        PairClass {
+            mi: &materials[gi.material as usize],
+            ri: gi.radius,
+            mj: &materials[gj.material as usize],
+            rj: gj.radius,
+            gamma12: gamma12(gi.material, gj.material),
+        }
+    }
+
     fn contact(&self) -> ContactMaterial {
         ContactMaterial::new(self.mi, self.ri, self.mj, self.rj, self.gamma12)
     }
@@ -295,14 +311,7 @@ pub fn slow_period(
         .sum();
     let mut k_min = f64::INFINITY;
     for &(i, j) in contacts {
-        let (gi, gj) = (&grains[i], &grains[j]);
-        let pc = PairClass {
-            mi: &materials[gi.material as usize],
-            ri: gi.radius,
-            mj: &materials[gj.material as usize],
-            rj: gj.radius,
-            gamma12: gamma12(gi.material, gj.material),
-        };
+        let pc = PairClass::of(materials, &grains[i], &grains[j], gamma12);
         let cm = pc.contact();
         let jkr = pc.jkr();
         let r = cm.reduced_radius;
@@ -387,14 +396,7 @@ pub fn relax(
     let mut scale = f64::INFINITY;
     let mut a_min = f64::INFINITY;
     for &(i, j) in &pairs {
-        let (gi, gj) = (&start[i], &start[j]);
-        let pc = PairClass {
-            mi: &materials[gi.material as usize],
-            ri: gi.radius,
-            mj: &materials[gj.material as usize],
-            rj: gj.radius,
-            gamma12: gamma12(gi.material, gj.material),
-        };
+        let pc = PairClass::of(materials, &start[i], &start[j], &gamma12);
         scale = scale.min(pc.energy_scale());
         a_min = a_min.min(pc.critical_damping_time());
     }
