@@ -273,7 +273,8 @@ fn settle() -> Settle {
 
 /// Below the loop-energy velocity (1771.5 cm/s displacement-controlled,
 /// tests/dim3.rs) two grains stick, above it they bounce; the budget closes
-/// (the ledger's |error| < 1e-3 of the issue; residuals below).
+/// (the ledger's |error| < 1e-3 of the issue; each residual is asserted
+/// at about four times what it measured, so that a regression shows).
 #[test]
 fn two_grains_3d_stick_below_and_bounce_above_the_critical_velocity() {
     let vc = 1771.5;
@@ -300,7 +301,7 @@ fn two_grains_3d_stick_below_and_bounce_above_the_critical_velocity() {
     // head-on, undamped: nothing dissipated, the vibration keeps it all;
     // residual (the ledger error over the available energy) measured 4.9e-6
     let b = r.budget;
-    assert!(b.residual.abs() < 1e-3, "{b:?}");
+    assert!(b.residual.abs() < 2e-5, "{b:?}");
     assert_eq!(
         (b.rolling, b.sliding, b.breaking, b.damping),
         (0.0, 0.0, 0.0, 0.0)
@@ -312,7 +313,7 @@ fn two_grains_3d_stick_below_and_bounce_above_the_critical_velocity() {
     assert_eq!(o.fragments, vec![1, 1]);
     let b = r.budget;
     // measured: residual -2.7e-5, kinetic 0.17355, breaking 0.82648
-    assert!(b.residual.abs() < 1e-3, "{b:?}");
+    assert!(b.residual.abs() < 1e-4, "{b:?}");
     // what is left to fly apart: 1 - (v_c / v)^2 of the collision energy
     // (e^2, restitution of the loop energy) over the available energy
     let e2 = 1.0 - 1.0 / 1.21;
@@ -387,7 +388,8 @@ fn a_monomer_on_a_3d_cluster_sticks_slow_and_disrupts_fast() {
     let l = fast.ledger();
     let ledger_share = (l.initial_total - l.total) / b.available;
     assert!((sum + ledger_share - 1.0).abs() < 1e-12, "{b:?}");
-    assert!(b.residual.abs() < 1e-3 && b.breaking > 0.0, "{b:?}");
+    // residual measured -1.9e-6
+    assert!(b.residual.abs() < 1e-5 && b.breaking > 0.0, "{b:?}");
 }
 
 /// Two grains sticking head-on at half the critical velocity, one spinning
@@ -425,7 +427,8 @@ fn a_3d_budget_carries_the_twisting_channel() {
     let l = s.ledger();
     let ledger_share = (l.initial_total - l.total) / b.available;
     assert!((sum + ledger_share - 1.0).abs() < 1e-12, "{b:?}");
-    assert!(b.residual.abs() < 1e-3, "{b:?}");
+    // residual measured 1.1e-9
+    assert!(b.residual.abs() < 5e-9, "{b:?}");
     assert_eq!(b.twisting, l.dissipated.twisting / b.available);
     let spin_energy = 0.5 * 0.4 * ice().grain_mass(R) * R * R * 1e18;
     assert!(b.twisting * b.available <= 0.5 * spin_energy, "{b:?}");
