@@ -117,7 +117,7 @@ pub mod face {
     pub fn pair_model(
         m: PairModel,
         _c: &crate::material::ContactMaterial,
-        _slip: bool,
+        _o: &crate::contact::ModelOptions,
     ) -> PairModel {
         m
     }

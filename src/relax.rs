@@ -58,8 +58,8 @@
 //! This file is compiled once per dimension ([`crate::relax`] is the 2D
 //! instantiation, [`crate::spatial::relax`] the 3D one), with the settings,
 //! the report and the damping time written once. In 3D the method is the
-//! same: the cooling has no rolling, sliding or twisting springs (twisting
-//! follows sliding, [`crate::spatial::face::pair_model`]), the quench zeroes
+//! same: the cooling has no rolling, sliding or twisting springs
+//! ([`crate::spatial::face::pair_model`]), the quench zeroes
 //! the spin vectors, and the slow period takes the polar moment of inertia
 //! sum m |x - x_cm|^2 (the 2D moment about z), which bounds the moment about
 //! every axis, so the round length stays an upper bound.
@@ -309,6 +309,7 @@ pub fn relax_with(
         damping_time: Some(damping_time),
         rolling: false,
         sliding: false,
+        twisting: Some(false),
         ..options
     };
     let slow = slow_period(materials, &start, &pairs, &gamma12, &options);

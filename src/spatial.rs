@@ -130,12 +130,17 @@ pub mod face {
         DVec3::splat(i)
     }
     /// The pair model as the dimension uses it: in 3D with the twisting
-    /// spring of D&T section 2.2.3 (Wada et al. 2007), on with sliding, and
-    /// slipping with it.
+    /// spring of D&T section 2.2.3 (Wada et al. 2007) when
+    /// [`ModelOptions::twisting_on`](crate::contact::ModelOptions::twisting_on)
+    /// (by default with sliding, slipping with it).
     #[inline]
-    pub fn pair_model(m: PairModel, c: &crate::material::ContactMaterial, slip: bool) -> PairModel {
-        if m.sliding.is_some() {
-            m.with_twisting(c, slip)
+    pub fn pair_model(
+        m: PairModel,
+        c: &crate::material::ContactMaterial,
+        o: &crate::contact::ModelOptions,
+    ) -> PairModel {
+        if o.twisting_on() {
+            m.with_twisting(c, o.twisting_slips())
         } else {
             m
         }

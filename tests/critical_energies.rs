@@ -167,6 +167,8 @@ fn options(slip: bool, rolling: bool, sliding: bool) -> ModelOptions {
         sliding_contact_radius_factor: false,
         instability_friction: true,
         damping_time: None,
+        twisting: None,
+        twisting_slip: None,
     }
 }
 

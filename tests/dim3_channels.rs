@@ -301,3 +301,88 @@ fn each_channel_dissipates_its_critical_energy_when_it_slips() {
         );
     }
 }
+
+/// `physics: (twisting: ..., twisting_slip: ...)` switch the twisting
+/// channel on its own. A bonded ice pair twisted with the kinetic energy of
+/// ten critical twists:
+/// - without the twisting spring nothing acts about the normal (the rolling
+///   and sliding torques are normal to it, and the pair stays on its line),
+///   so each grain keeps its spin to rounding and nothing is stored or
+///   dissipated in any channel;
+/// - with the spring but without its slip, the twist reaches the turning
+///   point of the undamped spring: the largest stored twisting energy is the
+///   initial kinetic energy (measured 1 + 1.4e-9), and nothing is dissipated;
+/// - with sliding off and twisting on, the twisting spring still slips
+///   (twisting's switch is its own), and what it dissipates is the initial
+///   kinetic energy less the one critical twist k_t phi_c^2 / 2 the spring
+///   holds at the end of the slip (measured 1 + 2.3e-10); the sliding
+///   channel stays empty.
+#[test]
+fn twisting_has_its_own_switches() {
+    use coag::contact::ModelOptions;
+    let pair = Pair::new("ice");
+    let ch = Channel::Twisting;
+    let (k, qc) = (pair.stiffness(ch), pair.critical(ch));
+    let ke = 0.5 * k * qc * qc * 10.0;
+    let qdot = (2.0 * ke / pair.inertia_of(ch)).sqrt();
+    let period = 2.0 * PI / pair.omega(ch);
+    let run = |options: ModelOptions| {
+        let mut sim = pair.simulation_with(ch, qdot, 50.0, options);
+        let steps = (2.0 * period / sim.time_step()) as usize;
+        let w0: Vec<[f64; 3]> = (0..2).map(|g| sim.grain_state(g).spin).collect();
+        let tr = track(&pair, &mut sim, ch, steps);
+        (sim, w0, tr)
+    };
+    // no twisting spring: the spins stay
+    let (sim, w0, tr) = run(ModelOptions {
+        twisting: Some(false),
+        ..ModelOptions::default()
+    });
+    for (g, w0) in w0.iter().enumerate() {
+        let w = sim.grain_state(g as u32).spin;
+        for c in 0..3 {
+            assert!((w[c] - w0[c]).abs() <= 1e-12 * qdot, "{w:?} {w0:?}");
+        }
+    }
+    eprintln!("no twisting: ledger {:.1e}", tr.ledger_error);
+    assert_eq!(dissipated(&sim), [0.0; 5]);
+    assert_eq!(stored(&sim)[2], 0.0);
+    assert!(tr.ledger_error < 1e-9, "{}", tr.ledger_error);
+    // the spring without its slip: all the kinetic energy is stored at the
+    // turning point
+    let options = ModelOptions {
+        twisting_slip: Some(false),
+        ..ModelOptions::default()
+    };
+    let mut sim = pair.simulation_with(ch, qdot, 50.0, options);
+    let steps = (period / sim.time_step()) as usize;
+    let mut most: f64 = 0.0;
+    for _ in 0..steps {
+        sim.step().unwrap();
+        most = most.max(stored(&sim)[2]);
+    }
+    assert_eq!(dissipated(&sim), [0.0; 5]);
+    eprintln!(
+        "no slip: largest stored twist / initial kinetic - 1 = {:.2e}",
+        most / ke - 1.0
+    );
+    assert!((most / ke - 1.0).abs() < 1e-6, "{most:e} against {ke:e}");
+    // twisting on, sliding off: twisting slips, sliding holds nothing
+    let (sim, _, tr) = run(ModelOptions {
+        sliding: false,
+        twisting: Some(true),
+        ..ModelOptions::default()
+    });
+    let d = dissipated(&sim);
+    eprintln!(
+        "sliding off: twisting dissipated (initial kinetic - one critical twist) x (1 + {:.2e}), ledger {:.1e}",
+        d[2] / (ke - 0.5 * k * qc * qc) - 1.0,
+        tr.ledger_error
+    );
+    assert!(
+        (d[2] / (ke - 0.5 * k * qc * qc) - 1.0).abs() < 1e-6,
+        "{d:?}"
+    );
+    assert_eq!((d[0], d[1], stored(&sim)[1]), (0.0, 0.0, 0.0), "{d:?}");
+    assert!(tr.ledger_error < 1e-6, "{}", tr.ledger_error);
+}

@@ -326,6 +326,10 @@ fn bad_dimensions_fail_with_the_field() {
             "bad.ron: field `dimension`: must be 2 or 3, got 4",
         ),
         (
+            grain("physics: (twisting_slip: Some(false)),", "(0.0, 0.0)", ""),
+            "bad.ron: field `physics.twisting_slip`: twisting is 3D only",
+        ),
+        (
             grain(
             "dimension: 3,",
             "(0.0, 0.0, 0.0)",

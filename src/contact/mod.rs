@@ -88,6 +88,14 @@ pub struct ModelOptions {
     pub instability_friction: bool,
     /// Viscoelastic relaxation time A of [`damping`]; `None` (default): no damping.
     pub damping_time: Option<f64>,
+    /// Twisting spring on (3D only: section 2.2.3, Wada et al. 2007);
+    /// `None` (default): on with `sliding`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub twisting: Option<bool>,
+    /// Twisting slip beyond M_crit of eq. (26) (only with twisting); `None`
+    /// (default): as `sliding_slip`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub twisting_slip: Option<bool>,
 }
 
 impl Default for ModelOptions {
@@ -105,7 +113,21 @@ impl Default for ModelOptions {
             sliding_contact_radius_factor: false,
             instability_friction: true,
             damping_time: None,
+            twisting: None,
+            twisting_slip: None,
         }
+    }
+}
+
+impl ModelOptions {
+    /// Whether 3D contacts have the twisting spring: `twisting`, else `sliding`.
+    pub fn twisting_on(&self) -> bool {
+        self.twisting.unwrap_or(self.sliding)
+    }
+
+    /// Whether the twisting spring slips: `twisting_slip`, else `sliding_slip`.
+    pub fn twisting_slips(&self) -> bool {
+        self.twisting_slip.unwrap_or(self.sliding_slip)
     }
 }
 

@@ -16,6 +16,8 @@ pub(super) fn options(slip: bool) -> ModelOptions {
         sliding_contact_radius_factor: false,
         instability_friction: true,
         damping_time: None,
+        twisting: None,
+        twisting_slip: None,
     }
 }
 

@@ -292,7 +292,7 @@ impl Adhesion {
         );
         let c = self.units.contact_material(&c);
         let model = PairModel::new(&c, ri, rj, &self.options);
-        face::pair_model(model, &c, self.options.sliding_slip)
+        face::pair_model(model, &c, &self.options)
     }
 
     /// Bonds every pair of grains that overlap (delta >= 0) now, as a contact

@@ -343,5 +343,17 @@ pub fn check_dimension(scene: &Scene, file: Option<&Path>) -> Result<usize, Scen
         }
     }
     coords("run.gravity".into(), &scene.run.gravity)?;
+    let p = &scene.physics;
+    if dim == 2 && (p.twisting.is_some() || p.twisting_slip.is_some()) {
+        let name = if p.twisting.is_some() {
+            "twisting"
+        } else {
+            "twisting_slip"
+        };
+        return Err(err(
+            format!("physics.{name}"),
+            "twisting is 3D only: a 2D contact has no twist (set `dimension: 3`)".into(),
+        ));
+    }
     Ok(dim)
 }

@@ -155,19 +155,23 @@ impl Pair {
     }
 
     pub fn simulation(&self, ch: Channel, qdot: f64, steps_per_period: f64) -> Simulation {
+        self.simulation_with(ch, qdot, steps_per_period, ModelOptions::default())
+    }
+
+    /// [`Pair::simulation`] with the sub-models of `options`.
+    pub fn simulation_with(
+        &self,
+        ch: Channel,
+        qdot: f64,
+        steps_per_period: f64,
+        options: ModelOptions,
+    ) -> Simulation {
         let control = TimeStepControl {
             steps_per_period,
             ..Default::default()
         };
         let grains = self.grains(ch, qdot);
-        Simulation::new(
-            vec![self.material.clone()],
-            &[],
-            &grains,
-            ModelOptions::default(),
-            &control,
-        )
-        .unwrap()
+        Simulation::new(vec![self.material.clone()], &[], &grains, options, &control).unwrap()
     }
 
     /// The overlap delta = 2r - d of the pair (cm).
