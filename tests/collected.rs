@@ -103,7 +103,9 @@ fn the_3d_family_is_the_2d_one_in_space() {
             path.display()
         );
         let twin = flat.iter().find(|f| f.id() == m.id()[3..]).unwrap();
-        // the scene text differs from its 2D twin only by the dimension and names
+        // the scene text differs from its 2D twin only by the dimension,
+        // names and the core-mantle cluster's mantle (collected::MANTLE_GRAINS_3D)
+        let mantle = |t: String, n: usize| t.replace(&format!("n_mantle: {n},"), "n_mantle: N,");
         let strip = |t: String| {
             t.lines()
                 .filter(|l| !l.starts_with("//") && !l.contains("dimension: 3"))
@@ -111,12 +113,29 @@ fn the_3d_family_is_the_2d_one_in_space() {
                 .collect::<Vec<_>>()
                 .join("\n")
         };
-        assert_eq!(strip(text), strip(twin.ron()), "{}", m.id());
-        // and it parses as a 3D scene, the same bodies as its twin's
+        assert_eq!(
+            strip(mantle(text.clone(), collected::MANTLE_GRAINS_3D)),
+            strip(mantle(twin.ron(), collected::CLUSTER_GRAINS)),
+            "{}",
+            m.id()
+        );
+        // and it parses as a 3D scene, the same bodies as its twin's (but
+        // for the mantle)
         let scene = Scene::load(&path).unwrap_or_else(|e| panic!("{e}"));
         assert_eq!(scene.dimension, 3, "{}", m.id());
-        let flat_scene = Scene::from_ron(&twin.ron(), None).unwrap();
+        let flat_text = twin.ron().replace(
+            &format!("n_mantle: {},", collected::CLUSTER_GRAINS),
+            &format!("n_mantle: {},", collected::MANTLE_GRAINS_3D),
+        );
+        let flat_scene = Scene::from_ron(&flat_text, None).unwrap();
         assert_eq!(scene.bodies, flat_scene.bodies, "{}", m.id());
+        assert_eq!(
+            text.contains("CoreMantle"),
+            m.category == collected::Category::CoreMantleMonomer
+        );
+        if text.contains("CoreMantle") {
+            assert!(text.contains(&format!("n_mantle: {},", collected::MANTLE_GRAINS_3D)));
+        }
     }
     let files = std::fs::read_dir(scene_path("3d/fig17")).unwrap().count();
     assert_eq!(files, models.len(), "no stray files in scenes/3d/fig17");

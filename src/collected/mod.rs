@@ -41,6 +41,17 @@ use std::fmt::Write;
 /// Grains of every cluster (Figs. 8-15 use 40).
 pub const CLUSTER_GRAINS: usize = 40;
 
+/// Mantle grains of the 3D core-mantle cluster: as many times the number
+/// that cover the core once as the paper's 40 are in 2D. In 2D, 40 grains of
+/// diameter 2a line the circumference 2 pi (R + a) 1.16 times over; in 3D
+/// one cover of the surface 4 pi (R + a)^2 takes 4 (R + a)^2 / a^2 cross
+/// sections pi a^2 (484 for R = 1e-5, a = 1e-6 cm), 1.16 times that is
+/// 40 x 4 (R + a) / (pi a) = 560. With 40 mantle grains in 3D a monomer shot
+/// at the centre of mass hits the core first from 25 of 40 directions (the
+/// mantle covers a few per cent of the surface); with 560, from none (in 2D,
+/// 1 of 40).
+pub const MANTLE_GRAINS_3D: usize = 560;
+
 /// The collision categories of section 4, in the order of Fig. 17.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize)]
 #[serde(rename_all = "snake_case")]
@@ -142,6 +153,16 @@ impl Model {
         format!("{dir}/{}.ron", self.id())
     }
 
+    /// Mantle grains of a core-mantle cluster: [`CLUSTER_GRAINS`] in 2D,
+    /// [`MANTLE_GRAINS_3D`] in 3D.
+    pub fn mantle_grains(&self) -> usize {
+        if self.dimension == 3 {
+            MANTLE_GRAINS_3D
+        } else {
+            CLUSTER_GRAINS
+        }
+    }
+
     /// Number of runs (the paper's grid).
     pub fn runs(&self) -> usize {
         PAPER_VELOCITIES.len()
@@ -156,7 +177,8 @@ impl Model {
                 2.0 * a
             ),
             Category::CoreMantleMonomer => format!(
-                "core of {CORE_RADIUS:e} cm with {CLUSTER_GRAINS} mantle grains of {a:e} cm"
+                "core of {CORE_RADIUS:e} cm with {} mantle grains of {a:e} cm",
+                self.mantle_grains()
             ),
             _ => format!("{CLUSTER_GRAINS}-grain cluster of {a:e} cm grains"),
         };
@@ -184,7 +206,8 @@ impl Model {
         };
         let generator = match self.category {
             Category::CoreMantleMonomer => format!(
-                "CoreMantle(core_radius: {CORE_RADIUS:e}, n_mantle: {CLUSTER_GRAINS}, mantle_sizes: {sizes}, seed: 1)"
+                "CoreMantle(core_radius: {CORE_RADIUS:e}, n_mantle: {}, mantle_sizes: {sizes}, seed: 1)",
+                self.mantle_grains()
             ),
             _ => format!("Bpca(n: {CLUSTER_GRAINS}, sizes: {sizes}, seed: 1)"),
         };
@@ -275,7 +298,8 @@ pub fn models() -> Vec<Model> {
 /// 1e-5 cm (small impactors a and a/10, large ones 2a and 1e-4 cm; the
 /// cluster-cluster collision also on 1e-6 cm grains and for quartz), the
 /// same scenes as [`models`] but for `dimension: 3`: 3D BPCA clusters of
-/// [`CLUSTER_GRAINS`] grains.
+/// [`CLUSTER_GRAINS`] grains, and a core with [`MANTLE_GRAINS_3D`] mantle
+/// grains.
 pub fn models_3d() -> Vec<Model> {
     let keep = |m: &Model| {
         let a = m.constituent_radius;
