@@ -1,7 +1,7 @@
 //! The error that stops a step.
 
 use super::rapier::math::{AngVector, Vector};
-use super::GrainId;
+use super::{face, GrainId};
 use std::fmt;
 
 /// A non-finite value or a bad grain stopped the step.
@@ -87,6 +87,12 @@ pub(super) fn check_state(
     vel: Vector,
     spin: AngVector,
 ) -> Result<(), StepError> {
+    // one sum to detect a non-finite component (NaN and infinities
+    // propagate; a sum that overflows only leads to the tests below)
+    let sum = pos.element_sum() + vel.element_sum() + face::spin_dot(spin, spin);
+    if sum.is_finite() {
+        return Ok(());
+    }
     let what = if !pos.is_finite() {
         "position"
     } else if !vel.is_finite() {
