@@ -24,6 +24,13 @@ impl Adhesion {
         let mut stored = Stored::default();
         let mut k = 0;
         while k < self.contacts.len() {
+            if let Some(ahead) = self.contacts.get(k + PREFETCH_AHEAD) {
+                let (i, j) = (ahead.i as usize, ahead.j as usize);
+                prefetch(&self.scratch, i);
+                prefetch(&self.scratch, j);
+                prefetch(&self.forces, i);
+                prefetch(&self.forces, j);
+            }
             let c = self.contacts[k];
             if self.evaluate_contact(k, c, kick, &mut stored) {
                 k += 1;
@@ -219,6 +226,32 @@ impl Adhesion {
         }
         self.corrections.clear();
     }
+}
+
+/// How many contacts ahead [`Adhesion::evaluate_contacts`] asks for the
+/// grains' state and forces: a contact's grains are scattered over the
+/// grains (in an aggregate grown grain by grain, one of them anywhere), and
+/// at 10 000 grains and more they have often left the fast caches.
+const PREFETCH_AHEAD: usize = 8;
+
+/// Asks the processor to bring `v[k]` (if any) into the cache; no effect
+/// on any result.
+#[inline(always)]
+fn prefetch<T>(v: &[T], k: usize) {
+    #[cfg(target_arch = "x86_64")]
+    if let Some(x) = v.get(k) {
+        use std::arch::x86_64::{_mm_prefetch, _MM_HINT_T0};
+        let first = (x as *const T).cast::<i8>();
+        let last = first.wrapping_add(std::mem::size_of::<T>() - 1);
+        // SAFETY: a prefetch is a hint; it does not fault, read into the
+        // program or write, whatever the address (here that of an element)
+        unsafe {
+            _mm_prefetch::<_MM_HINT_T0>(first);
+            _mm_prefetch::<_MM_HINT_T0>(last);
+        }
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = (v, k);
 }
 
 /// The other side of a contact of grain i.
