@@ -73,7 +73,7 @@ impl Adhesion {
     /// Evaluates contact k and accumulates its forces; false if it broke.
     #[inline]
     fn evaluate_contact(&mut self, k: usize, c: Contact, dt: f64, stored: &mut Stored) -> bool {
-        let (si, sj) = (self.scratch[c.i as usize], self.scratch[c.j as usize]);
+        let (si, sj) = (&self.scratch[c.i as usize], &self.scratch[c.j as usize]);
         let rel = sj.pos - si.pos;
         let vrel = sj.vel - si.vel;
         let ptr = if self.tangential {
@@ -96,7 +96,8 @@ impl Adhesion {
         face::sub_add(&mut self.forces[c.i as usize], f, o.torque_i);
         face::add(&mut self.forces[c.j as usize], f, o.torque_j);
         self.contacts[k].last.record(&o, c_dist(rel));
-        self.book(&o, stored, |j| face::power(j, vrel, si.spin, sj.spin));
+        let (wi, wj) = (si.spin, sj.spin);
+        self.book(&o, stored, |j| face::power(j, vrel, wi, wj));
         true
     }
 
