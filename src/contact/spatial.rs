@@ -140,8 +140,39 @@ fn twist(gi: DQuat, gj: DQuat, ui: DVec3) -> (f64, DVec3) {
         return (0.0, DVec3::ZERO);
     }
     let g = (ui * (w * w) + v.cross(ui) * w + v * s) * (1.0 / den);
-    (2.0 * small_angle(s, w), g)
+    (2.0 * half_twist(s, w), g)
 }
+
+/// atan2(s, w) for the twist: [`small_angle`] (its series up to |s/w| =
+/// 1e-3, the library's atan2 beyond), with the series of atan(s/w) to
+/// t^17 for 1e-3 < |s/w| <= 0.1 (truncation below 6e-20 relative; twists
+/// up to 0.2 rad, the relaxing aggregates' usual ones, without the call).
+#[inline(always)]
+fn half_twist(s: f64, w: f64) -> f64 {
+    let a = s.abs();
+    if w > 0.0 && a > 1e-3 * w && a <= 0.1 * w {
+        let t = s / w;
+        let u = t * t;
+        // atan t = t sum_k (-u)^k / (2k + 1), k = 0..8, by Horner
+        let p = ATAN_SERIES.iter().rev().fold(0.0, |p, c| p * u + c);
+        t * p
+    } else {
+        small_angle(s, w)
+    }
+}
+
+/// The coefficients (-1)^k / (2k + 1), k = 0..8, of [`half_twist`]'s series.
+const ATAN_SERIES: [f64; 9] = [
+    1.0,
+    -1.0 / 3.0,
+    1.0 / 5.0,
+    -1.0 / 7.0,
+    1.0 / 9.0,
+    -1.0 / 11.0,
+    1.0 / 13.0,
+    -1.0 / 15.0,
+    1.0 / 17.0,
+];
 
 /// The tangential part of `c` normal to the unit `n`.
 #[inline]

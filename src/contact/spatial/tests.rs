@@ -430,3 +430,20 @@ fn rotation_by_vector_is_the_closed_form() {
         );
     }
 }
+
+/// The twist's atan2 against the library's on both sides of the series'
+/// range (1e-3 < |s/w| <= 0.1), to 2 ulp.
+#[test]
+fn half_twist_is_atan2() {
+    for k in -3000..=3000 {
+        let t = 0.12 * k as f64 / 3000.0;
+        for w in [1.0f64, 0.7, 1e-3] {
+            let s = t * w;
+            let (a, b) = (half_twist(s, w), s.atan2(w));
+            assert!(
+                (a - b).abs() <= 2.3e-16 * b.abs(),
+                "atan2({s}, {w}): {a} against {b}"
+            );
+        }
+    }
+}
