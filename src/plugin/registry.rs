@@ -30,7 +30,7 @@ pub struct Grain {
     pub tag: u32,
     pub alive: bool,
     /// What [`Adhesion::attach`] changed on the user's body, if it made the grain.
-    pub(super) attached: Option<super::user::Attached>,
+    pub(super) attached: Option<Box<super::user::Attached>>,
 }
 
 /// One bonded contact.

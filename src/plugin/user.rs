@@ -122,7 +122,7 @@ impl Adhesion {
         let id = self.register_grain(handle, collider, radius, material, mass, inertia, tag);
         let g = &mut self.grains[id as usize];
         g.angle = angle;
-        g.attached = Some(attached);
+        g.attached = Some(Box::new(attached));
         Ok(id)
     }
 
