@@ -22,9 +22,10 @@ impl Adhesion {
         self.forces.clear();
         self.forces.resize(self.grains.len(), Default::default());
         let mut stored = Stored::default();
+        let far = self.grains.len() >= PREFETCH_GRAINS;
         let mut k = 0;
         while k < self.contacts.len() {
-            if let Some(ahead) = self.contacts.get(k + PREFETCH_AHEAD) {
+            if let Some(ahead) = self.contacts.get(k + PREFETCH_AHEAD).filter(|_| far) {
                 let (i, j) = (ahead.i as usize, ahead.j as usize);
                 prefetch(&self.scratch, i);
                 prefetch(&self.scratch, j);
@@ -234,6 +235,11 @@ impl Adhesion {
 /// grains (in an aggregate grown grain by grain, one of them anywhere), and
 /// at 10 000 grains and more they have often left the fast caches.
 const PREFETCH_AHEAD: usize = 8;
+
+/// From how many grains on [`Adhesion::evaluate_contacts`] prefetches
+/// (below, the grains' state and forces stay in the caches: 4 000 grains
+/// take 0.6 MB).
+const PREFETCH_GRAINS: usize = 4000;
 
 /// Asks the processor to bring `v[k]` (if any) into the cache; no effect
 /// on any result.
