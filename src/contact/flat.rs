@@ -157,7 +157,9 @@ impl PairModel {
         };
         let delta = self.radius_i - g.distance;
         let (mut out, fn_total, ft) =
-            self.evaluate_with([delta, root, dt], pointers, tangential, || g.normal_speed)?;
+            self.evaluate_with::<1, _, _, _, _>([delta, root, dt], pointers, tangential, || {
+                g.normal_speed
+            })?;
         out.force_j = [fn_total * n[0] + ft * t[0], fn_total * n[1] + ft * t[1]];
         Some(out)
     }

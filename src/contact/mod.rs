@@ -210,14 +210,15 @@ impl PairModel {
     }
 
     /// The evaluation both dimensions share: break test at overlap `delta`
-    /// (R_i + R_j - d; R_i - d on a flat), contact radius (warm-started from `root`), JKR force and
+    /// (R_i + R_j - d; R_i - d on a flat), contact radius (warm-started from
+    /// `root`, [`normal::radius_ratio_newton`] with `NEWTON` steps at least), JKR force and
     /// energy, damping (normal speed from `normal_speed`, called only with
     /// damping). With pointers, `tangential(pointers, jkr, out)` evaluates the
     /// tangential springs into `out`; their torques go to `out`, their dU/dx
     /// into the normal force. Returns the output, the total normal force on j
     /// along n and the tangential force on j.
     #[inline(always)]
-    fn evaluate_with<P, V: Default, A: Default, F: Default>(
+    fn evaluate_with<const NEWTON: usize, P, V: Default, A: Default, F: Default>(
         &self,
         [delta, root, dt]: [f64; 3],
         pointers: Option<&mut P>,
@@ -228,7 +229,8 @@ impl PairModel {
             return None;
         }
         let jkr = &self.jkr;
-        let (x, y) = normal::radius_ratio_warm(delta / jkr.critical_displacement, root)?;
+        let d = delta / jkr.critical_displacement;
+        let (x, y) = normal::radius_ratio_newton::<NEWTON>(d, root)?;
         let f_jkr = jkr.pull_off_force * normal::force_ratio_xy(x, y);
         let mut out = PairOutput {
             normal_energy: jkr.pull_off_force

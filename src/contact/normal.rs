@@ -139,13 +139,25 @@ pub fn radius_ratio(d: f64) -> Option<f64> {
 /// it in their hot loop.
 #[inline(always)]
 pub fn radius_ratio_warm(d: f64, y0: f64) -> Option<(f64, f64)> {
+    radius_ratio_newton::<1>(d, y0)
+}
+
+/// [`radius_ratio_warm`] with the convergence test from the `MIN`-th
+/// Newton step on (1: that function). In a contact followed step by step
+/// one step or two converge, alternating unpredictably, and the processor
+/// mispredicts the branch between them about every second contact; with
+/// `MIN` = 2 (the 3D kernel) the second step is always made and the test
+/// nearly always passes there. A Newton step from a converged y moves it by
+/// rounding only, so both agree with the closed form to rounding.
+#[inline(always)]
+pub fn radius_ratio_newton<const MIN: usize>(d: f64, y0: f64) -> Option<(f64, f64)> {
     if d < -1.0 {
         return None;
     }
     if y0 > 0.0 {
         let c = d * HALF_INV_CBRT6;
         let mut y = y0;
-        for _ in 0..4 {
+        for k in 0..4 {
             let y2 = y * y;
             let fp = 4.0 * y2 * y - 2.0 / 3.0;
             if fp < 0.3 {
@@ -154,7 +166,7 @@ pub fn radius_ratio_warm(d: f64, y0: f64) -> Option<(f64, f64)> {
             let dy = (y2 * y2 - 2.0 / 3.0 * y - c) / fp;
             y -= dy;
             // error of the new y: (f''/2f') dy^2 = 6 y^2 dy^2 / f'
-            if 6.0 * y2 * dy * dy <= 1e-16 * y * fp {
+            if k + 1 >= MIN && 6.0 * y2 * dy * dy <= 1e-16 * y * fp {
                 return Some((y * y, y));
             }
         }
@@ -265,15 +277,18 @@ mod tests {
                 } else {
                     (x * (1.0 + guess)).sqrt()
                 };
-                let (xw, yw) = radius_ratio_warm(d, y0).unwrap();
-                // no worse than the closed form, to rounding
                 let cold = (radius_ratio(d).unwrap() - x).abs() / x;
-                worst = worst.max((xw - x).abs() / x - cold);
-                assert!((yw * yw - xw).abs() <= 4e-16 * xw, "y^2 = x at x = {x}");
+                let one = radius_ratio_warm(d, y0).unwrap();
+                for (xw, yw) in [one, radius_ratio_newton::<2>(d, y0).unwrap()] {
+                    // no worse than the closed form, to rounding
+                    worst = worst.max((xw - x).abs() / x - cold);
+                    assert!((yw * yw - xw).abs() <= 4e-16 * xw, "y^2 = x at x = {x}");
+                }
             }
         }
         assert!(worst < 2e-15, "worst excess relative error {worst:e}");
         assert_eq!(radius_ratio_warm(-1.0 - 1e-12, 0.8), None);
+        assert_eq!(radius_ratio_newton::<2>(-1.0 - 1e-12, 0.8), None);
         // the xy forms are the x forms
         for x in [X_BREAK, 0.5, X_TOUCH, 1.0, 2.7] {
             let y = x.sqrt();

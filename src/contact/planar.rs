@@ -98,7 +98,7 @@ impl PairModel {
             self.tangential_state(ptr, n, t, d, rot_i, rot_j, s, out)
         };
         let vn = || vrel[0] * n[0] + vrel[1] * n[1];
-        let (mut out, fn_total, ft) = self.evaluate_with(
+        let (mut out, fn_total, ft) = self.evaluate_with::<1, _, _, _, _>(
             [self.radius_i + self.radius_j - d, root, dt],
             pointers,
             tangential,

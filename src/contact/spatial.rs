@@ -216,7 +216,7 @@ impl PairModel {
         let tangential = |ptr: &mut SpatialPointers, s: JkrState, out: &mut SpatialOutput| {
             self.spatial_tangential(ptr, (n, d), [rot_i, rot_j], s, out)
         };
-        let (mut out, fn_total, ft) = self.evaluate_with(
+        let (mut out, fn_total, ft) = self.evaluate_with::<2, _, _, _, _>(
             [self.radius_i + self.radius_j - d, root, dt],
             pointers,
             tangential,
