@@ -22,8 +22,16 @@ impl Adhesion {
         self.forces.clear();
         self.forces.resize(self.grains.len(), Default::default());
         let mut stored = Stored::default();
+        let far = self.grains.len() >= PREFETCH_GRAINS;
         let mut k = 0;
         while k < self.contacts.len() {
+            if let Some(ahead) = self.contacts.get(k + PREFETCH_AHEAD).filter(|_| far) {
+                let (i, j) = (ahead.i as usize, ahead.j as usize);
+                prefetch(&self.scratch, i);
+                prefetch(&self.scratch, j);
+                prefetch(&self.forces, i);
+                prefetch(&self.forces, j);
+            }
             let c = self.contacts[k];
             if self.evaluate_contact(k, c, kick, &mut stored) {
                 k += 1;
@@ -66,7 +74,7 @@ impl Adhesion {
     /// Evaluates contact k and accumulates its forces; false if it broke.
     #[inline]
     fn evaluate_contact(&mut self, k: usize, c: Contact, dt: f64, stored: &mut Stored) -> bool {
-        let (si, sj) = (self.scratch[c.i as usize], self.scratch[c.j as usize]);
+        let (si, sj) = (&self.scratch[c.i as usize], &self.scratch[c.j as usize]);
         let rel = sj.pos - si.pos;
         let vrel = sj.vel - si.vel;
         let ptr = if self.tangential {
@@ -89,7 +97,8 @@ impl Adhesion {
         face::sub_add(&mut self.forces[c.i as usize], f, o.torque_i);
         face::add(&mut self.forces[c.j as usize], f, o.torque_j);
         self.contacts[k].last.record(&o, c_dist(rel));
-        self.book(&o, stored, |j| face::power(j, vrel, si.spin, sj.spin));
+        let (wi, wj) = (si.spin, sj.spin);
+        self.book(&o, stored, |j| face::power(j, vrel, wi, wj));
         true
     }
 
@@ -219,6 +228,37 @@ impl Adhesion {
         }
         self.corrections.clear();
     }
+}
+
+/// How many contacts ahead [`Adhesion::evaluate_contacts`] asks for the
+/// grains' state and forces: a contact's grains are scattered over the
+/// grains (in an aggregate grown grain by grain, one of them anywhere), and
+/// at 10 000 grains and more they have often left the fast caches.
+const PREFETCH_AHEAD: usize = 8;
+
+/// From how many grains on [`Adhesion::evaluate_contacts`] prefetches
+/// (below, the grains' state and forces stay in the caches: 4 000 grains
+/// take 0.6 MB).
+const PREFETCH_GRAINS: usize = 4000;
+
+/// Asks the processor to bring `v[k]` (if any) into the cache; no effect
+/// on any result.
+#[inline(always)]
+fn prefetch<T>(v: &[T], k: usize) {
+    #[cfg(target_arch = "x86_64")]
+    if let Some(x) = v.get(k) {
+        use std::arch::x86_64::{_mm_prefetch, _MM_HINT_T0};
+        let first = (x as *const T).cast::<i8>();
+        let last = first.wrapping_add(std::mem::size_of::<T>() - 1);
+        // SAFETY: a prefetch is a hint; it does not fault, read into the
+        // program or write, whatever the address (here that of an element)
+        unsafe {
+            _mm_prefetch::<_MM_HINT_T0>(first);
+            _mm_prefetch::<_MM_HINT_T0>(last);
+        }
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = (v, k);
 }
 
 /// The other side of a contact of grain i.
