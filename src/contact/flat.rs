@@ -48,33 +48,36 @@ use super::{rotate, rotation_by, JkrState, PairModel, PairOutput, Tangential};
 use crate::material::ContactMaterial;
 use serde::{Deserialize, Serialize};
 
-/// Where a grain meets a surface, in the world frame.
+/// Where a grain meets a surface, in the world frame: `V` a vector, `R` a
+/// body rotation ((cos, sin) in 2D, a unit `DQuat` in 3D, see
+/// [`spatial`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct FlatGeometry {
+pub struct FlatGeometry<V = [f64; 2], R = [f64; 2]> {
     /// Unit normal from the grain centre towards the surface.
-    pub normal: [f64; 2],
+    pub normal: V,
     /// Distance from the grain centre to the surface along `normal`.
     pub distance: f64,
-    /// Grain centre and rotation (cos, sin).
-    pub centre: [f64; 2],
-    pub rot_i: [f64; 2],
-    /// Origin and rotation (cos, sin) of the surface's frame.
-    pub origin: [f64; 2],
-    pub rot_j: [f64; 2],
+    /// Grain centre and rotation.
+    pub centre: V,
+    pub rot_i: R,
+    /// Origin and rotation of the surface's frame.
+    pub origin: V,
+    pub rot_j: R,
     /// Rate of change of `distance`: n.(v_surface - v_i), the surface's
     /// velocity taken at the foot of the normal.
     pub normal_speed: f64,
 }
 
-/// Contact history of a grain on a surface.
+/// Contact history of a grain on a surface: `P` a pointer (2D) or contact
+/// frame (3D, see [`spatial`]), `A` a point.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub struct FlatPointers {
+pub struct FlatPointers<P = [f64; 2], A = [f64; 2]> {
     /// Grain pointer p_i (grain frame).
-    pub p_i: [f64; 2],
+    pub p_i: P,
     /// Surface pointer p_j (surface frame).
-    pub p_j: [f64; 2],
+    pub p_j: P,
     /// Anchor A (surface frame).
-    pub anchor: [f64; 2],
+    pub anchor: A,
 }
 
 impl FlatPointers {
@@ -275,5 +278,6 @@ impl PairModel {
     }
 }
 
+pub mod spatial;
 #[cfg(test)]
 mod tests;

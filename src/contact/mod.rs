@@ -10,8 +10,8 @@
 //! (overlap, break test, warm-started contact radius, normal force and
 //! energy), the coupling of the tangential springs to the normal force
 //! through k_r(a), the damping, the rolling slip's angles and the stored
-//! energies at a break. [`flat`] is the 2D model of a grain on a surface
-//! (the limit R_j -> infinity).
+//! energies at a break. [`flat`] is the model of a grain on a surface (the
+//! limit R_j -> infinity), in 2D and in 3D ([`flat::spatial`]).
 
 pub mod damping;
 pub mod flat;
@@ -23,6 +23,7 @@ pub mod spatial;
 pub mod twisting;
 
 pub use damping::Damping;
+pub use flat::spatial::{SpatialFlatGeometry, SpatialFlatPointers};
 pub use flat::{FlatGeometry, FlatPointers};
 pub use normal::{Jkr, PullOff};
 pub use planar::{rotate, Pointers};

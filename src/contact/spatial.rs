@@ -91,7 +91,7 @@ pub struct SpatialEnergies {
 
 /// The x axis of the rotation `q` (unit): q e_x.
 #[inline]
-fn x_axis(q: DQuat) -> DVec3 {
+pub(super) fn x_axis(q: DQuat) -> DVec3 {
     DVec3::new(
         1.0 - 2.0 * (q.y * q.y + q.z * q.z),
         2.0 * (q.x * q.y + q.w * q.z),
@@ -102,7 +102,7 @@ fn x_axis(q: DQuat) -> DVec3 {
 /// The rotation by `angle` about the unit `axis` (series for small angles,
 /// as [`rotation_by`]).
 #[inline]
-fn rotation_about(axis: DVec3, angle: f64) -> DQuat {
+pub(super) fn rotation_about(axis: DVec3, angle: f64) -> DQuat {
     let [c, s] = rotation_by(0.5 * angle);
     DQuat::from_xyzw(axis.x * s, axis.y * s, axis.z * s, c)
 }
@@ -125,7 +125,7 @@ pub(crate) fn rotation_by_vector(v: DVec3) -> DQuat {
 /// The twist angle phi of frames `gi`, `gj` with i's pointer `ui`, and
 /// dphi/dtheta_j (see the module docs).
 #[inline(always)]
-fn twist(gi: DQuat, gj: DQuat, ui: DVec3) -> (f64, DVec3) {
+pub(super) fn twist(gi: DQuat, gj: DQuat, ui: DVec3) -> (f64, DVec3) {
     let d = gj * gi.conjugate();
     let (mut w, mut v) = (d.w, DVec3::new(d.x, d.y, d.z));
     if w < 0.0 {
@@ -145,7 +145,7 @@ fn twist(gi: DQuat, gj: DQuat, ui: DVec3) -> (f64, DVec3) {
 
 /// The tangential part of `c` normal to the unit `n`.
 #[inline]
-fn tangential_part(c: DVec3, n: DVec3) -> DVec3 {
+pub(super) fn tangential_part(c: DVec3, n: DVec3) -> DVec3 {
     c - n * c.dot(n)
 }
 
@@ -394,7 +394,7 @@ impl PairModel {
     /// The change of the generalized forces from `a` to `b` at x = a/a0
     /// (y = x^(1/2)), the normal part from dU/dx, in the world frame.
     #[inline]
-    fn spatial_jump(
+    pub(super) fn spatial_jump(
         &self,
         a: &Springs,
         b: &Springs,
