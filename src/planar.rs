@@ -1,7 +1,6 @@
 //! The 2D glue: the rapier2d-f64 plugin and simulation, compiled from the
 //! one source shared with [`crate::spatial`] (see docs/dimensions.md), with
-//! the dimension's face ([`face`]) and the surfaces (walls, obstacles),
-//! which exist in 2D only.
+//! the dimension's face ([`face`]) and the surfaces (walls, obstacles).
 
 pub use rapier2d_f64 as rapier;
 
@@ -51,7 +50,7 @@ pub mod world;
 /// ([`crate::contact::planar`]), the body rotation as (cos, sin) of the
 /// angle the plugin keeps, the spin a scalar.
 pub mod face {
-    use crate::contact::{ForceJump, PairModel, PairOutput, Pointers};
+    use crate::contact::{FlatGeometry, FlatPointers, ForceJump, PairModel, PairOutput, Pointers};
     use rapier2d_f64::math::{AngVector, Vector};
 
     /// A snapshot of the simulation (cgs), with its walls and obstacles.
@@ -230,6 +229,123 @@ pub mod face {
     #[inline]
     pub fn power(j: &ForceJump, vrel: Vector, wi: AngVector, wj: AngVector) -> f64 {
         j.power([vrel.x, vrel.y], wi, wj)
+    }
+
+    /// Where a grain meets a surface ([`crate::contact::flat`]).
+    pub type FlatGeo = FlatGeometry;
+    /// The history of a grain-surface contact.
+    pub type FlatPtrs = FlatPointers;
+    /// The angular inertia of a dynamic surface's body.
+    pub type Inertia = f64;
+    /// The normal taken where a grain centre lies on a surface without one.
+    pub const DOWN: Vector = Vector::new(0.0, -1.0);
+
+    /// The velocity at `p` of a body with velocity `vel`, spin `spin` and
+    /// centre of mass `com`: vel + spin x (p - com).
+    #[inline]
+    pub fn point_velocity(vel: Vector, spin: AngVector, com: Vector, p: Vector) -> Vector {
+        Vector::new(vel.x - spin * (p.y - com.y), vel.y + spin * (p.x - com.x))
+    }
+    /// The geometry of a grain at `centre` with rotation `rot_i` against a
+    /// surface (origin `origin`, rotation `rot_j`) at `distance` along `normal`.
+    #[inline]
+    pub fn flat_geometry(
+        [normal, centre, origin]: [Vector; 3],
+        distance: f64,
+        [rot_i, rot_j]: [Rot; 2],
+        normal_speed: f64,
+    ) -> FlatGeo {
+        FlatGeometry {
+            normal: normal.to_array(),
+            distance,
+            centre: centre.to_array(),
+            rot_i,
+            origin: origin.to_array(),
+            rot_j,
+            normal_speed,
+        }
+    }
+    /// The rotation of a pose, as the kernel takes it.
+    #[inline]
+    pub fn pose_rotation(p: &rapier2d_f64::math::Pose) -> Rot {
+        [p.rotation.re, p.rotation.im]
+    }
+    #[inline]
+    pub fn flat_normal(g: &FlatGeo) -> Vector {
+        Vector::from_array(g.normal)
+    }
+    #[inline]
+    pub fn flat_centre(g: &FlatGeo) -> Vector {
+        Vector::from_array(g.centre)
+    }
+    /// The pointers of a grain-surface contact made at `g`.
+    #[inline]
+    pub fn flat_pointers(g: &FlatGeo) -> FlatPtrs {
+        FlatPointers::new(g)
+    }
+    /// The grain-surface contact at `g`, applying its slips to `p`.
+    #[inline]
+    pub fn evaluate_flat(
+        m: &PairModel,
+        g: &FlatGeo,
+        p: Option<&mut FlatPtrs>,
+        dt: f64,
+        root: f64,
+    ) -> Option<Output> {
+        m.evaluate_flat(g, p, dt, root)
+    }
+    #[inline]
+    pub fn flat_energy_at_break(m: &PairModel, g: &FlatGeo, p: Option<&FlatPtrs>) -> f64 {
+        m.flat_energy_at_break(g, p)
+    }
+    /// A force as an output holds it.
+    #[inline]
+    pub fn force_output(f: Vector) -> [f64; 2] {
+        [f.x, f.y]
+    }
+    /// `t` plus the moment of force `f` at `lever`.
+    #[inline]
+    pub fn couple(t: AngVector, lever: Vector, f: Vector) -> AngVector {
+        t + lever.x * f.y - lever.y * f.x
+    }
+    /// The angular inertia of a dynamic body.
+    #[inline]
+    pub fn inertia(b: &rapier2d_f64::prelude::RigidBody) -> Inertia {
+        b.mass_properties().effective_angular_inertia()
+    }
+    /// `c` over its length (`hypot`), if finite and non-zero.
+    #[inline]
+    pub fn unit_vector(c: Coords) -> Option<Vector> {
+        let n = c[0].hypot(c[1]);
+        (n.is_finite() && n > 0.0).then(|| Vector::new(c[0] / n, c[1] / n))
+    }
+    /// A rectangle of half extents `h`.
+    #[inline]
+    pub fn cuboid(h: Vector) -> rapier2d_f64::prelude::SharedShape {
+        rapier2d_f64::prelude::SharedShape::cuboid(h.x, h.y)
+    }
+    /// The volume factor of a surface's density: its slab `thickness` (the
+    /// collider's measure is an area).
+    #[inline]
+    pub fn slab(thickness: f64) -> f64 {
+        thickness
+    }
+    /// The orientation of a body as a surface reports it: its angle.
+    #[inline]
+    pub fn orientation(b: &rapier2d_f64::prelude::RigidBody) -> Spin {
+        b.rotation().angle()
+    }
+    /// The leapfrog kinetic estimate of a body ([`crate::plugin`]'s
+    /// `leapfrog_kinetic`, passed as `leapfrog`).
+    #[inline]
+    pub fn body_kinetic(
+        leapfrog: impl Fn((f64, f64), (Vector, AngVector), (Vector, AngVector), f64, f64) -> (f64, f64),
+        (m, inertia): (f64, &Inertia),
+        vw: (Vector, AngVector),
+        ft: (Vector, AngVector),
+        [dt_prev, dt_next]: [f64; 2],
+    ) -> (f64, f64) {
+        leapfrog((m, *inertia), vw, ft, dt_prev, dt_next)
     }
 }
 

@@ -1,26 +1,28 @@
 //! The 3D glue: the rapier3d-f64 plugin and simulation of grains, compiled
 //! from the one source shared with [`crate::planar`] (see
-//! docs/dimensions.md), with the dimension's face ([`face`]). Surfaces
-//! (walls, obstacles) are 2D only for now: the 3D plugin has none.
+//! docs/dimensions.md), with the dimension's face ([`face`]), surfaces
+//! (walls, obstacles) included; scene files take them in 2D only for now.
 
 pub use rapier3d_f64 as rapier;
 
-/// The 3D plugin has no surfaces yet: the registry's types without a way
-/// to add one.
+/// The surfaces of the 3D plugin: walls, obstacles and their contacts (the
+/// 2D source, with the dimension's face).
 macro_rules! plugin_surfaces {
     () => {
-        #[path = "no_walls.rs"]
+        mod wall_contacts;
+        mod wall_hooks;
         mod walls;
-        pub use walls::{BrokenWallContact, Surface, SurfaceId, WallContact};
+        pub use walls::{BrokenWallContact, Surface, SurfaceError, SurfaceId, WallContact};
     };
 }
 
-/// The 3D simulation has no surroundings yet.
+/// The surroundings of the 3D simulation: surfaces and gravity (the 2D
+/// source, with the dimension's face).
 macro_rules! world_surroundings {
     () => {
-        #[path = "world/no_surroundings.rs"]
+        #[path = "world/surroundings.rs"]
         mod surroundings;
-        pub use surroundings::{SurfaceInit, Surroundings, SURFACE_THICKNESS};
+        pub use surroundings::{SurfaceInit, SurfaceShape, Surroundings, SURFACE_THICKNESS};
     };
 }
 
@@ -65,7 +67,10 @@ pub mod world;
 /// quaternion the plugin keeps, the spin a vector.
 pub mod face {
     use crate::contact::spatial::rotation_by_vector;
-    use crate::contact::{ForceJump, PairModel, SpatialOutput, SpatialPointers};
+    use crate::contact::{
+        ForceJump, PairModel, SpatialFlatGeometry, SpatialFlatPointers, SpatialOutput,
+        SpatialPointers,
+    };
     use glam::{DQuat, DVec3};
 
     /// A snapshot of the simulation (cgs), as in 2D ([`super::run::Frame`]).
@@ -243,6 +248,139 @@ pub mod face {
     pub fn power(j: &Jump, vrel: Vector, wi: AngVector, wj: AngVector) -> f64 {
         j.force_j.dot(vrel) + j.torque_i.dot(wi) + j.torque_j.dot(wj)
     }
+
+    /// Where a grain meets a surface ([`crate::contact::flat::spatial`]).
+    pub type FlatGeo = SpatialFlatGeometry;
+    /// The history of a grain-surface contact.
+    pub type FlatPtrs = SpatialFlatPointers;
+    /// The world angular inertia of a dynamic surface's body and its inverse.
+    pub type Inertia = [rapier3d_f64::math::AngularInertia; 2];
+    /// The normal taken where a grain centre lies on a surface without one.
+    pub const DOWN: Vector = DVec3::NEG_Z;
+
+    /// The velocity at `p` of a body with velocity `vel`, spin `spin` and
+    /// centre of mass `com`: vel + spin x (p - com).
+    #[inline]
+    pub fn point_velocity(vel: Vector, spin: AngVector, com: Vector, p: Vector) -> Vector {
+        vel + spin.cross(p - com)
+    }
+    /// The geometry of a grain at `centre` with rotation `rot_i` against a
+    /// surface (origin `origin`, rotation `rot_j`) at `distance` along `normal`.
+    #[inline]
+    pub fn flat_geometry(
+        [normal, centre, origin]: [Vector; 3],
+        distance: f64,
+        [rot_i, rot_j]: [Rot; 2],
+        normal_speed: f64,
+    ) -> FlatGeo {
+        crate::contact::FlatGeometry {
+            normal,
+            distance,
+            centre,
+            rot_i,
+            origin,
+            rot_j,
+            normal_speed,
+        }
+    }
+    /// The rotation of a pose, as the kernel takes it.
+    #[inline]
+    pub fn pose_rotation(p: &rapier3d_f64::math::Pose) -> Rot {
+        p.rotation
+    }
+    #[inline]
+    pub fn flat_normal(g: &FlatGeo) -> Vector {
+        g.normal
+    }
+    #[inline]
+    pub fn flat_centre(g: &FlatGeo) -> Vector {
+        g.centre
+    }
+    /// The frames and anchor of a grain-surface contact made at `g`.
+    #[inline]
+    pub fn flat_pointers(g: &FlatGeo) -> FlatPtrs {
+        SpatialFlatPointers::spatial(g)
+    }
+    /// The grain-surface contact at `g`, applying its slips to `p`.
+    #[inline]
+    pub fn evaluate_flat(
+        m: &PairModel,
+        g: &FlatGeo,
+        p: Option<&mut FlatPtrs>,
+        dt: f64,
+        root: f64,
+    ) -> Option<Output> {
+        m.evaluate_flat_spatial(g, p, dt, root)
+    }
+    #[inline]
+    pub fn flat_energy_at_break(m: &PairModel, g: &FlatGeo, p: Option<&FlatPtrs>) -> f64 {
+        m.flat_spatial_energy_at_break(g, p)
+    }
+    /// A force as an output holds it.
+    #[inline]
+    pub fn force_output(f: Vector) -> Vector {
+        f
+    }
+    /// `t` plus the moment of force `f` at `lever`.
+    #[inline]
+    pub fn couple(t: AngVector, lever: Vector, f: Vector) -> AngVector {
+        t + lever.cross(f)
+    }
+    /// The world angular inertia of a dynamic body and its inverse.
+    #[inline]
+    pub fn inertia(b: &rapier3d_f64::prelude::RigidBody) -> Inertia {
+        let m = b.mass_properties();
+        [m.effective_angular_inertia(), m.effective_world_inv_inertia]
+    }
+    /// `c` normalised, if finite and non-zero.
+    #[inline]
+    pub fn unit_vector(c: Coords) -> Option<Vector> {
+        let v = DVec3::from_array(c);
+        let n = v.length();
+        (n.is_finite() && n > 0.0).then(|| v / n)
+    }
+    /// A box of half extents `h`.
+    #[inline]
+    pub fn cuboid(h: Vector) -> rapier3d_f64::prelude::SharedShape {
+        rapier3d_f64::prelude::SharedShape::cuboid(h.x, h.y, h.z)
+    }
+    /// The volume factor of a surface's density: 1 (the collider's measure
+    /// is a volume).
+    #[inline]
+    pub fn slab(_thickness: f64) -> f64 {
+        1.0
+    }
+    /// The orientation of a body as a surface reports it: its rotation
+    /// vector (axis times angle, rad).
+    #[inline]
+    pub fn orientation(b: &rapier3d_f64::prelude::RigidBody) -> Spin {
+        b.rotation().to_scaled_axis().to_array()
+    }
+    /// The leapfrog kinetic estimate of a body with an inertia tensor I:
+    /// `leapfrog` (the grains' estimate, [`crate::spatial::plugin`]'s
+    /// `leapfrog_kinetic`) for the translation, and its rotational part
+    /// with w.I w for I w^2: 1/2 w_n . I w_(n+1) for equal steps, else
+    /// 1/2 w.I w - (dt_prev dt_next / 8) a.I a with w synchronized by half
+    /// the last step and a = I^-1 M.
+    #[inline]
+    pub fn body_kinetic(
+        leapfrog: impl Fn((f64, f64), (Vector, AngVector), (Vector, AngVector), f64, f64) -> (f64, f64),
+        (m, [i, inv]): (f64, &Inertia),
+        (vel, w): (Vector, AngVector),
+        (f, t): (Vector, AngVector),
+        [dt_prev, dt_next]: [f64; 2],
+    ) -> (f64, f64) {
+        let zero = DVec3::ZERO;
+        let (lin, _) = leapfrog((m, 1.0), (vel, zero), (f, zero), dt_prev, dt_next);
+        let rot = if dt_prev == dt_next {
+            0.5 * w.dot(*i * w) + 0.5 * dt_next * w.dot(t)
+        } else {
+            let aw = *inv * t;
+            let wh = w + aw * (0.5 * dt_prev);
+            0.5 * wh.dot(*i * wh) - 0.125 * dt_prev * dt_next * aw.dot(*i * aw)
+        };
+        (lin, rot)
+    }
 }
 
 /// What a scene needs of the dimension (see `crate::planar::scene_face`):
@@ -331,18 +469,16 @@ pub(crate) mod scene_face {
         Err(("target", NO_SURFACES.into()))
     }
 
+    /// No surfaces in 3D scenes (refused by [`surface`]).
     pub fn check_surface_overlaps(
-        surfaces: &[SurfaceInit],
+        _: &[SurfaceInit],
         _: &[GrainInit],
     ) -> Result<(), (usize, usize, String)> {
-        match surfaces.first() {
-            None => Ok(()),
-            Some(s) => match *s {},
-        }
+        Ok(())
     }
 
-    pub fn placement_field(s: &SurfaceInit) -> &'static str {
-        match *s {}
+    pub fn placement_field(_: &SurfaceInit) -> &'static str {
+        "position"
     }
 
     /// Relaxation of an aggregate ([`super::relax`]).

@@ -1,6 +1,6 @@
 //! The rapier glue: adhesive contacts in a rapier2d-f64 or rapier3d-f64 world
 //! (this source is compiled once per dimension, see [`crate::planar`] and
-//! [`crate::spatial`]; surfaces are 2D only).
+//! [`crate::spatial`]).
 //!
 //! [`Adhesion`] keeps the grains (rapier bodies with one ball collider each),
 //! the surfaces (any other collider grains may touch, with a material), the

@@ -5,30 +5,29 @@
 use super::contacts::Partner;
 use super::integrate::BodyState;
 use super::registry::LastEval;
+use super::rapier::prelude::*;
 use super::walls::{BrokenWallContact, WallContact};
-use super::{Adhesion, GrainId, StepError, Stored, SurfaceId};
-use crate::contact::{FlatGeometry, FlatPointers, PairOutput};
-use crate::planar::rapier::prelude::*;
+use super::{face, Adhesion, GrainId, StepError, Stored, SurfaceId};
 
 impl Adhesion {
     /// Where grain `g` meets surface `s` in the gathered state.
     #[inline]
-    pub(super) fn wall_geometry(&self, g: GrainId, s: SurfaceId) -> FlatGeometry {
+    pub(super) fn wall_geometry(&self, g: GrainId, s: SurfaceId) -> face::FlatGeo {
         self.wall_geometry_at(&self.scratch[g as usize], s)
     }
 
     /// Where a grain in state `gs` meets surface `s` (gathered).
     #[inline]
-    pub(super) fn wall_geometry_at(&self, gs: &BodyState, s: SurfaceId) -> FlatGeometry {
+    pub(super) fn wall_geometry_at(&self, gs: &BodyState, s: SurfaceId) -> face::FlatGeo {
         let st = &self.surface_states[s as usize];
         let surf = &self.surfaces[s as usize];
-        let x = Vector::new(gs.pos[0], gs.pos[1]);
+        let x = gs.pos;
         let proj = surf.shape.project_point(&st.pose, x, false);
         let dv = proj.point - x;
         let len = dv.length();
         let (normal, distance) = if len > 0.0 {
             let sign = if proj.is_inside { -1.0 } else { 1.0 };
-            ([sign * dv.x / len, sign * dv.y / len], sign * len)
+            (dv * sign / len, sign * len)
         } else {
             // the centre on the boundary: the normal of the nearest feature
             let (_, feature) = surf.shape.project_point_and_get_feature(&st.pose, x);
@@ -36,25 +35,17 @@ impl Adhesion {
             let n = surf
                 .shape
                 .feature_normal_at_point(0, feature, local)
-                .map(|n| st.pose.rotation.transform_vector(-n))
-                .unwrap_or(Vector::new(0.0, -1.0));
-            ([n.x, n.y], 0.0)
+                .map(|n| st.pose.rotation * -n)
+                .unwrap_or(face::DOWN);
+            (n, 0.0)
         };
-        let foot = [proj.point.x, proj.point.y];
-        let vw = [
-            st.vel[0] - st.spin * (foot[1] - st.com[1]),
-            st.vel[1] + st.spin * (foot[0] - st.com[0]),
-        ];
-        let r = st.pose.rotation;
-        FlatGeometry {
-            normal,
+        let vw = face::point_velocity(st.vel, st.spin, st.com, proj.point);
+        face::flat_geometry(
+            [normal, x, st.pose.translation],
             distance,
-            centre: gs.pos.to_array(),
-            rot_i: gs.rot,
-            origin: [st.pose.translation.x, st.pose.translation.y],
-            rot_j: [r.re, r.im],
-            normal_speed: normal[0] * (vw[0] - gs.vel[0]) + normal[1] * (vw[1] - gs.vel[1]),
-        }
+            [gs.rot, face::pose_rotation(&st.pose)],
+            normal.dot(vw - gs.vel),
+        )
     }
 
     /// Evaluates every bonded wall contact, breaking those beyond their
@@ -69,7 +60,7 @@ impl Adhesion {
             let w = self.walls[k];
             let g = self.wall_geometry(w.grain, w.surface);
             let model = &self.flat_models[w.model as usize];
-            self.dissipated.breaking += model.flat_energy_at_break(&g, Some(&w.pointers));
+            self.dissipated.breaking += face::flat_energy_at_break(model, &g, Some(&w.pointers));
             let excess = w.last.break_excess(model, g.distance);
             let f_c = model.jkr.pull_off_force;
             self.event_correction(w.grain, Partner::Surface(w.surface), -excess, f_c);
@@ -93,7 +84,7 @@ impl Adhesion {
         let mut ptr = w.pointers;
         let tangential = self.tangential.then_some(&mut ptr);
         let model = &self.flat_models[w.model as usize];
-        let Some(o) = model.evaluate_flat(&g, tangential, kick, w.last.root) else {
+        let Some(o) = face::evaluate_flat(model, &g, tangential, kick, w.last.root) else {
             return false;
         };
         self.apply_wall_output(w.grain, w.surface, &g, &o);
@@ -104,13 +95,10 @@ impl Adhesion {
         let gs = self.scratch[w.grain as usize];
         let st = &self.surface_states[w.surface as usize];
         // the surface's velocity at the grain centre, where its reaction acts
-        let vs = [
-            st.vel[0] - st.spin * (gs.pos[1] - st.com[1]),
-            st.vel[1] + st.spin * (gs.pos[0] - st.com[0]),
-        ];
-        let vrel = [vs[0] - gs.vel[0], vs[1] - gs.vel[1]];
+        let vs = face::point_velocity(st.vel, st.spin, st.com, gs.pos);
+        let vrel = vs - gs.vel;
         let spin = st.spin;
-        self.book(&o, stored, |j| j.power(vrel, gs.spin, spin));
+        self.book(&o, stored, |j| face::power(j, vrel, gs.spin, spin));
         true
     }
 
@@ -121,19 +109,15 @@ impl Adhesion {
         &mut self,
         g: GrainId,
         s: SurfaceId,
-        geo: &FlatGeometry,
-        o: &PairOutput,
+        geo: &face::FlatGeo,
+        o: &face::Output,
     ) {
-        let fi = &mut self.forces[g as usize];
-        fi[0] -= o.force_j[0];
-        fi[1] -= o.force_j[1];
-        fi[2] += o.torque_i;
+        let f = face::force_j(o);
+        face::sub_add(&mut self.forces[g as usize], f, o.torque_i);
         let st = &mut self.surface_states[s as usize];
         if st.mass > 0.0 {
-            let lever = [geo.centre[0] - st.com[0], geo.centre[1] - st.com[1]];
-            st.force[0] += o.force_j[0];
-            st.force[1] += o.force_j[1];
-            st.force[2] += o.torque_j + lever[0] * o.force_j[1] - lever[1] * o.force_j[0];
+            let lever = face::flat_centre(geo) - st.com;
+            face::add(&mut st.force, f, face::couple(o.torque_j, lever, f));
         }
     }
 
@@ -159,7 +143,7 @@ impl Adhesion {
             made_at: self.time,
             last: LastEval::default(),
             normal_speed: geo.normal_speed,
-            pointers: FlatPointers::new(&geo),
+            pointers: face::flat_pointers(&geo),
         });
         self.wall_index.insert((g, s), k as u32);
         self.made += 1;

@@ -1,15 +1,14 @@
-//! What the dimension-independent parts of the plugin ask of the surfaces
-//! (2D): their share of the time-step limits, the neighbour list, the
-//! event corrections and the ledger. The 3D plugin has no surfaces yet
-//! (`no_walls.rs` gives the same hooks, doing nothing).
+//! What the dimension-independent parts of the plugin ask of the surfaces:
+//! their share of the time-step limits, the neighbour list, the event
+//! corrections and the ledger.
 
 use super::contacts::NormalMotion;
 use super::integrate::BodyState;
 use super::neighbours::Neighbours;
-use super::{Adhesion, GrainId, SurfaceId};
-use crate::contact::{PairModel, PairOutput};
-use crate::planar::rapier::math::Vector;
-use crate::planar::rapier::prelude::*;
+use super::rapier::math::Vector;
+use super::rapier::prelude::*;
+use super::{face, Adhesion, GrainId, SurfaceId};
+use crate::contact::PairModel;
 
 impl Adhesion {
     /// The flat models of every extreme grain class on every surface
@@ -100,13 +99,13 @@ impl Adhesion {
                     t.length()
                 });
                 let reach = reach.fold(0.0, f64::max);
-                vs = vs.max(b.linvel().length() + b.angvel().abs() * reach);
+                vs = vs.max(b.linvel().length() + face::spin_norm(b.angvel()) * reach);
             }
         }
         let mut vg: f64 = 0.0;
         for g in self.grains.iter().filter(|g| g.alive) {
             let b = &bodies[g.body];
-            vg = vg.max(b.linvel().length() + b.angvel().abs() * g.radius);
+            vg = vg.max(b.linvel().length() + face::spin_norm(b.angvel()) * g.radius);
         }
         Some((2.0 * vmax).max(vg + vs))
     }
@@ -147,10 +146,9 @@ impl Adhesion {
     pub(super) fn surface_normal_motion(&self, i: GrainId, s: SurfaceId) -> NormalMotion {
         let g = self.wall_geometry(i, s);
         let st = &self.surface_states[s as usize];
-        let n = Vector::new(g.normal[0], g.normal[1]);
+        let n = face::flat_normal(&g);
         let (inv_mass, acc) = if st.mass > 0.0 {
-            let f = st.force;
-            (1.0 / st.mass, Vector::new(f[0] / st.mass, f[1] / st.mass))
+            (1.0 / st.mass, face::force(&st.force) / st.mass)
         } else {
             (0.0, Vector::ZERO)
         };
@@ -166,9 +164,9 @@ impl Adhesion {
     /// and surface `s`.
     pub(super) fn surface_normal_pair(&mut self, i: GrainId, s: SurfaceId, n: Vector, f: f64) {
         let g = self.wall_geometry(i, s);
-        let o = PairOutput {
-            force_j: [f * n[0], f * n[1]],
-            ..PairOutput::default()
+        let o = face::Output {
+            force_j: face::force_output(n * f),
+            ..face::Output::default()
         };
         self.apply_wall_output(i, s, &g, &o);
     }

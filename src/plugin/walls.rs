@@ -3,9 +3,9 @@
 //! pair, evaluated with the flat contact model ([`crate::contact::flat`]) in
 //! `wall_contacts`.
 //!
-//! A surface is any collider that is not a grain: a half-space, cuboid,
-//! polyline, convex polygon or ball, on a fixed, kinematic or dynamic body,
-//! or without a body. The geometry of a grain against it is parry's
+//! A surface is any collider that is not a grain (a half-space, cuboid,
+//! ball, polyline, convex polygon or polyhedron: a shape parry projects
+//! points on), on a fixed, kinematic or dynamic body, or without a body. The geometry of a grain against it is parry's
 //! projection of the grain centre on the shape (the nearest point of its
 //! boundary), the surface taken as flat there. The reaction goes to a
 //! dynamic surface's body as an impulse (see [`Adhesion::push_forces`]).
@@ -14,11 +14,12 @@
 //! rapier's response, untouched.
 
 use super::ledger::{leapfrog_kinetic, Kinetic};
+use super::rapier::math::{AngVector, Vector};
+use super::rapier::prelude::*;
 use super::registry::LastEval;
-use super::{Adhesion, GrainId};
-use crate::contact::{FlatPointers, PairModel};
+use super::{face, Adhesion, GrainId};
+use crate::contact::PairModel;
 use crate::material::ContactMaterial;
-use crate::planar::rapier::prelude::*;
 use serde::{Deserialize, Serialize};
 
 /// Index of a surface in an [`Adhesion`].
@@ -50,7 +51,7 @@ pub struct WallContact {
     /// Rate of change of the distance at the last evaluation (for the
     /// time step).
     pub(super) normal_speed: f64,
-    pub(super) pointers: FlatPointers,
+    pub(super) pointers: face::FlatPtrs,
 }
 
 /// A grain-surface contact that broke.
@@ -68,26 +69,26 @@ pub(super) struct SurfaceState {
     /// World pose of the collider.
     pub(super) pose: Pose,
     /// Body velocity, spin and centre of mass (zero without a body).
-    pub(super) vel: [f64; 2],
-    pub(super) spin: f64,
-    pub(super) com: [f64; 2],
+    pub(super) vel: Vector,
+    pub(super) spin: AngVector,
+    pub(super) com: Vector,
     /// Mass and angular inertia of a dynamic body (0: not dynamic).
     pub(super) mass: f64,
-    pub(super) inertia: f64,
+    pub(super) inertia: face::Inertia,
     /// Reaction of the grains: force, and torque about the centre of mass.
-    pub(super) force: [f64; 3],
+    pub(super) force: face::Wrench,
 }
 
 impl Default for SurfaceState {
     fn default() -> Self {
         SurfaceState {
             pose: Pose::IDENTITY,
-            vel: [0.0; 2],
-            spin: 0.0,
-            com: [0.0; 2],
+            vel: Vector::ZERO,
+            spin: AngVector::default(),
+            com: Vector::ZERO,
             mass: 0.0,
-            inertia: 0.0,
-            force: [0.0; 3],
+            inertia: face::Inertia::default(),
+            force: face::Wrench::default(),
         }
     }
 }
@@ -231,7 +232,9 @@ impl Adhesion {
             r * l,
             self.gamma12(mg, ms),
         );
-        PairModel::flat(&self.units.contact_material(&c), r, &self.options)
+        let c = self.units.contact_material(&c);
+        let flat = PairModel::flat(&c, r, &self.options);
+        face::pair_model(flat, &c, self.options.sliding_slip)
     }
 
     pub(super) fn flat_model_for(&mut self, grain: GrainId, surface: SurfaceId) -> u32 {
@@ -262,13 +265,12 @@ impl Adhesion {
                 continue;
             };
             st.pose = *b.position() * s.local;
-            let (v, com) = (b.linvel(), b.center_of_mass());
-            st.vel = [v.x, v.y];
+            st.vel = b.linvel();
             st.spin = b.angvel();
-            st.com = [com.x, com.y];
+            st.com = b.center_of_mass();
             if b.is_dynamic() {
                 st.mass = b.mass();
-                st.inertia = b.mass_properties().effective_angular_inertia();
+                st.inertia = face::inertia(b);
             }
         }
     }
@@ -277,13 +279,12 @@ impl Adhesion {
     /// impulse over the coming step `h`.
     pub(super) fn push_surface_forces(&self, bodies: &mut RigidBodySet, h: f64) {
         for (s, st) in self.surfaces.iter().zip(&self.surface_states) {
-            if !(s.alive && st.mass > 0.0 && st.force != [0.0; 3]) {
+            if !(s.alive && st.mass > 0.0 && st.force != face::Wrench::default()) {
                 continue;
             }
             if let Some(b) = s.body.and_then(|b| bodies.get_mut(b)) {
-                let f = st.force;
-                b.apply_impulse(Vector::new(f[0] * h, f[1] * h), true);
-                b.apply_torque_impulse(f[2] * h, true);
+                b.apply_impulse(face::force(&st.force) * h, true);
+                b.apply_torque_impulse(face::torque(&st.force) * h, true);
             }
         }
     }
@@ -300,16 +301,13 @@ impl Adhesion {
             if !(s.alive && st.mass > 0.0) {
                 continue;
             }
-            let f = Vector::new(
-                st.force[0] + st.mass * self.gravity[0],
-                st.force[1] + st.mass * self.gravity[1],
-            );
-            let (lin, rot) = leapfrog_kinetic(
-                (st.mass, st.inertia),
-                (Vector::new(st.vel[0], st.vel[1]), st.spin),
-                (f, st.force[2]),
-                dt_prev,
-                dt_next,
+            let f = face::force(&st.force) + self.gravity * st.mass;
+            let (lin, rot) = face::body_kinetic(
+                leapfrog_kinetic,
+                (st.mass, &st.inertia),
+                (st.vel, st.spin),
+                (f, face::torque(&st.force)),
+                [dt_prev, dt_next],
             );
             kin.translational += lin;
             kin.rotational += rot;
@@ -323,7 +321,7 @@ impl Adhesion {
         let g = self.gravity;
         for (s, st) in self.surfaces.iter().zip(&self.surface_states) {
             if s.alive && st.mass > 0.0 {
-                u -= st.mass * (g[0] * st.com[0] + g[1] * st.com[1]);
+                u -= st.mass * g.dot(st.com);
             }
         }
         u

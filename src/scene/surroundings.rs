@@ -189,6 +189,7 @@ pub(crate) fn penetration(s: &SurfaceInit, centre: [f64; 2], r: f64) -> f64 {
                 r - d
             }
         }
+        SurfaceShape::Ball { radius } => r - ((pt - pose.translation).length() - radius),
         SurfaceShape::Polyline { points } => {
             let shape = Polyline::new(
                 points.iter().map(|p| Vector::new(p[0], p[1])).collect(),

@@ -1,10 +1,13 @@
 //! What a simulation's grains can touch besides each other: surfaces
-//! (half-spaces, cuboids, polylines; fixed, moving or dynamic) and gravity.
+//! (half-spaces, cuboids, balls, and in 2D polylines; fixed, moving or
+//! dynamic) and gravity. Compiled once per dimension, with the dimension's
+//! vectors and rotations from its face.
 
+use super::super::face::{self, Coords, Spin};
+use super::super::plugin::Adhesion;
+use super::super::rapier::prelude::*;
 use super::SimError;
-use crate::planar::plugin::Adhesion;
 use crate::units::Units;
-use crate::planar::rapier::prelude::*;
 use serde::{Deserialize, Serialize};
 
 /// A non-grain body the grains can touch (cgs).
@@ -13,29 +16,34 @@ pub struct SurfaceInit {
     /// Index into the simulation's material list.
     pub material: u32,
     pub shape: SurfaceShape,
-    /// Position of the body's origin (cm) and its angle (rad).
-    pub position: [f64; 2],
-    pub angle: f64,
+    /// Position of the body's origin (cm) and its orientation: the angle
+    /// (rad) in 2D, the rotation vector (axis times angle, rad) in 3D.
+    pub position: Coords,
+    pub angle: Spin,
     /// Velocity (cm/s) and spin (rad/s).
-    pub velocity: [f64; 2],
-    pub spin: f64,
+    pub velocity: Coords,
+    pub spin: Spin,
     /// Fixed: moves at its given velocity and is not pushed (kinematic when
     /// the velocity or spin is not zero). Dynamic: a free body pushed by the
     /// grains, by gravity and by the other surfaces (rapier's contacts), of
-    /// mass density x area x [`SURFACE_THICKNESS`] smallest grain radii.
+    /// mass density x area x [`SURFACE_THICKNESS`] smallest grain radii
+    /// (2D), density x volume (3D).
     pub fixed: bool,
 }
 
 /// The shape of a surface, in its body's frame.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub enum SurfaceShape {
-    /// The half-plane on the side `normal` points to is free; the body is
-    /// behind it, its boundary through the body's origin. `normal` need not
-    /// be unit (checked: finite, non-zero). Fixed only.
-    HalfSpace { normal: [f64; 2] },
-    /// A rectangle centred on the body's origin (cm).
-    Cuboid { half_extents: [f64; 2] },
-    /// An open chain of segments (cm, at least two distinct points). Fixed only.
+    /// The half-plane (half-space in 3D) on the side `normal` points to is
+    /// free; the body is behind it, its boundary through the body's origin.
+    /// `normal` need not be unit (checked: finite, non-zero). Fixed only.
+    HalfSpace { normal: Coords },
+    /// A rectangle (box in 3D) centred on the body's origin (cm).
+    Cuboid { half_extents: Coords },
+    /// A disc (sphere in 3D) centred on the body's origin (cm).
+    Ball { radius: f64 },
+    /// An open chain of segments (cm, at least two distinct points). Fixed
+    /// only; 2D only.
     Polyline { points: Vec<[f64; 2]> },
 }
 
@@ -44,7 +52,7 @@ pub enum SurfaceShape {
 pub struct Surroundings {
     pub surfaces: Vec<SurfaceInit>,
     /// Gravity (cm/s^2).
-    pub gravity: [f64; 2],
+    pub gravity: Coords,
 }
 
 /// Thickness of a dynamic surface in smallest grain radii: the grains are
@@ -55,16 +63,21 @@ pub const SURFACE_THICKNESS: f64 = 4.0 / 3.0;
 
 impl SurfaceInit {
     /// A fixed surface at rest at `position` (cm), not turned.
-    pub fn fixed(material: u32, shape: SurfaceShape, position: [f64; 2]) -> SurfaceInit {
+    pub fn fixed(material: u32, shape: SurfaceShape, position: Coords) -> SurfaceInit {
         SurfaceInit {
             material,
             shape,
             position,
-            angle: 0.0,
-            velocity: [0.0; 2],
-            spin: 0.0,
+            angle: Spin::default(),
+            velocity: Coords::default(),
+            spin: Spin::default(),
             fixed: true,
         }
+    }
+
+    /// Whether it moves at the start.
+    fn moving(&self) -> bool {
+        self.velocity != Coords::default() || self.spin != Spin::default()
     }
 }
 
@@ -75,7 +88,7 @@ impl Surroundings {
     pub fn all_at_rest(&self) -> bool {
         self.surfaces
             .iter()
-            .all(|s| s.fixed && s.velocity == [0.0; 2] && s.spin == 0.0)
+            .all(|s| s.fixed && !s.moving())
     }
 }
 
@@ -101,16 +114,15 @@ pub(super) fn check_surface(
             format!("unknown material index {}", s.material),
         ));
     }
-    if !(s.position.iter().all(|v| v.is_finite()) && s.angle.is_finite()) {
+    if !(s.position.iter().all(|v| v.is_finite()) && face::spin(s.angle).is_finite()) {
         return Err(bad(index, "position", "non-finite position or angle"));
     }
-    if !(s.velocity.iter().all(|v| v.is_finite()) && s.spin.is_finite()) {
+    if !(s.velocity.iter().all(|v| v.is_finite()) && face::spin(s.spin).is_finite()) {
         return Err(bad(index, "velocity", "non-finite velocity or spin"));
     }
     match &s.shape {
         SurfaceShape::HalfSpace { normal } => {
-            let l = normal[0].hypot(normal[1]);
-            if !(l.is_finite() && l > 0.0) {
+            if face::unit_vector(*normal).is_none() {
                 return Err(bad(
                     index,
                     "shape.normal",
@@ -133,6 +145,18 @@ pub(super) fn check_surface(
                     format!("must be positive and finite, got {h:?}"),
                 ));
             }
+        }
+        SurfaceShape::Ball { radius } => {
+            if !(radius.is_finite() && *radius > 0.0) {
+                return Err(bad(
+                    index,
+                    "shape.radius",
+                    format!("must be positive and finite, got {radius}"),
+                ));
+            }
+        }
+        SurfaceShape::Polyline { .. } if face::DIM != 2 => {
+            return Err(bad(index, "shape", "polyline obstacles are 2D only"));
         }
         SurfaceShape::Polyline { points } => {
             if !points.iter().flatten().all(|v| v.is_finite()) {
@@ -170,38 +194,38 @@ pub(super) fn insert_surface(
     let l = u.length;
     let shape = match &s.shape {
         SurfaceShape::HalfSpace { normal } => {
-            let n = normal[0].hypot(normal[1]);
-            SharedShape::halfspace(Vector::new(normal[0] / n, normal[1] / n))
+            SharedShape::halfspace(face::unit_vector(*normal).expect("a checked normal"))
         }
-        SurfaceShape::Cuboid { half_extents: h } => SharedShape::cuboid(h[0] / l, h[1] / l),
+        SurfaceShape::Cuboid { half_extents: h } => face::cuboid(face::vector(*h) / l),
+        SurfaceShape::Ball { radius } => SharedShape::ball(radius / l),
         SurfaceShape::Polyline { points } => SharedShape::polyline(
             points
                 .iter()
-                .map(|p| Vector::new(p[0] / l, p[1] / l))
+                .map(|p| face::vector(face::in_plane(p[0] / l, p[1] / l)))
                 .collect(),
             None,
         ),
     };
-    let moving = s.velocity != [0.0; 2] || s.spin != 0.0;
     let builder = if !s.fixed {
         RigidBodyBuilder::dynamic()
             .can_sleep(false)
             .linear_damping(0.0)
             .angular_damping(0.0)
-    } else if moving {
+    } else if s.moving() {
         RigidBodyBuilder::kinematic_velocity_based()
     } else {
         RigidBodyBuilder::fixed()
     };
     let v = u.velocity();
     let body = builder
-        .translation(Vector::new(s.position[0] / l, s.position[1] / l))
-        .rotation(s.angle)
-        .linvel(Vector::new(s.velocity[0] / v, s.velocity[1] / v))
-        .angvel(s.spin / u.angular_velocity())
+        .translation(face::vector(s.position) / l)
+        .rotation(face::spin(s.angle))
+        .linvel(face::vector(s.velocity) / v)
+        .angvel(face::spin(s.spin) / u.angular_velocity())
         .build();
     let body = world.bodies.insert(body);
-    let density = adhesion.materials()[s.material as usize].density / u.density() * thickness;
+    let density =
+        adhesion.materials()[s.material as usize].density / u.density() * face::slab(thickness);
     let collider = ColliderBuilder::new(shape)
         .density(if s.fixed { 0.0 } else { density })
         .friction(0.0)
@@ -218,8 +242,8 @@ pub(super) fn insert_surface(
 
 /// Signed distance (model units) from a point to a collider's boundary,
 /// negative inside.
-pub(super) fn distance_to(collider: &Collider, p: [f64; 2]) -> f64 {
-    let x = Vector::new(p[0], p[1]);
+pub(super) fn distance_to(collider: &Collider, p: Coords) -> f64 {
+    let x = face::vector(p);
     let proj = collider
         .shape()
         .project_point(collider.position(), x, false);
@@ -248,18 +272,17 @@ impl super::Simulation {
         self.surfaces.get(index).copied()
     }
 
-    /// Position (cm) and angle (rad), velocity (cm/s) and spin (rad/s) of
-    /// the body of surface `index`.
-    pub fn surface_state(&self, index: usize) -> Option<([f64; 2], f64, [f64; 2], f64)> {
+    /// Position (cm) and orientation (as [`SurfaceInit::angle`]), velocity
+    /// (cm/s) and spin (rad/s) of the body of surface `index`.
+    pub fn surface_state(&self, index: usize) -> Option<(Coords, Spin, Coords, Spin)> {
         let c = &self.world.colliders[*self.surfaces.get(index)?];
         let b = &self.world.bodies[c.parent()?];
         let u = self.units();
-        let (t, v) = (b.translation(), b.linvel());
         Some((
-            [t.x * u.length, t.y * u.length],
-            b.rotation().angle(),
-            [v.x * u.velocity(), v.y * u.velocity()],
-            b.angvel() * u.angular_velocity(),
+            face::coords(b.translation() * u.length),
+            face::orientation(b),
+            face::coords(b.linvel() * u.velocity()),
+            face::spin_coords(b.angvel() * u.angular_velocity()),
         ))
     }
 }
