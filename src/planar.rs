@@ -313,6 +313,11 @@ pub mod face {
     pub fn inertia(b: &rapier2d_f64::prelude::RigidBody) -> Inertia {
         b.mass_properties().effective_angular_inertia()
     }
+    /// The pose at `t` turned by `angle`.
+    #[inline]
+    pub fn pose(t: Vector, angle: AngVector) -> rapier2d_f64::math::Pose {
+        rapier2d_f64::math::Pose::new(t, angle)
+    }
     /// `c` over its length (`hypot`), if finite and non-zero.
     #[inline]
     pub fn unit_vector(c: Coords) -> Option<Vector> {
@@ -399,7 +404,7 @@ pub(crate) mod scene_face {
         b: &Body,
         field: &dyn Fn(&str) -> String,
     ) -> Result<(BodyKind, SurfaceInit, [f64; 2]), (String, String)> {
-        use crate::scene::surroundings::{obstacle, wall};
+        use super::scene::surfaces::{obstacle, wall};
         let (kind, s) = match b {
             Body::Wall(w) => (BodyKind::Wall, wall(material, w, field)?),
             Body::Obstacle(o) => (BodyKind::Obstacle, obstacle(material, o, field)?),
@@ -426,7 +431,7 @@ pub(crate) mod scene_face {
         )
     }
 
-    pub(crate) use crate::scene::surroundings::{check_surface_overlaps, placement_field};
+    pub(crate) use super::scene::surfaces::{check_surface_overlaps, placement_field};
 
     /// Relaxation of an aggregate.
     pub const RELAX: Option<super::scene::RelaxFn> = Some(crate::relax::relax_with);

@@ -332,6 +332,11 @@ pub mod face {
         let m = b.mass_properties();
         [m.effective_angular_inertia(), m.effective_world_inv_inertia]
     }
+    /// The pose at `t` turned by the rotation vector `r`.
+    #[inline]
+    pub fn pose(t: Vector, r: AngVector) -> rapier3d_f64::math::Pose {
+        rapier3d_f64::math::Pose::from_parts(t, DQuat::from_scaled_axis(r))
+    }
     /// `c` normalised, if finite and non-zero.
     #[inline]
     pub fn unit_vector(c: Coords) -> Option<Vector> {
@@ -385,7 +390,7 @@ pub mod face {
 
 /// What a scene needs of the dimension (see `crate::planar::scene_face`):
 /// in 3D, positions as 3-vectors, orientations as rotation vectors, spins
-/// as world-frame vectors; no surfaces.
+/// as world-frame vectors; walls and obstacles (no impactor shot at a wall).
 pub(crate) mod scene_face {
     use super::world::{GrainInit, SurfaceInit};
     use crate::scene::{AggregateSpec, Body, BodyKind, ImpactorSpec, Turn, WallSpec};
@@ -449,37 +454,35 @@ pub(crate) mod scene_face {
         }
     }
 
-    const NO_SURFACES: &str = "walls and obstacles are 2D only";
-
-    /// No surfaces in 3D (refused by [`crate::scene::check_dimension`]).
+    /// A wall or obstacle body as a surface, with its kind and velocity.
     pub fn surface(
-        _: u32,
-        _: &Body,
+        material: u32,
+        b: &Body,
         field: &dyn Fn(&str) -> String,
     ) -> Result<(BodyKind, SurfaceInit, [f64; 3]), (String, String)> {
-        Err((field("kind"), NO_SURFACES.into()))
+        use super::scene::surfaces::{obstacle, wall};
+        let (kind, s) = match b {
+            Body::Wall(w) => (BodyKind::Wall, wall(material, w, field)?),
+            Body::Obstacle(o) => (BodyKind::Obstacle, obstacle(material, o, field)?),
+            _ => unreachable!("only walls and obstacles are surfaces"),
+        };
+        let v = s.velocity;
+        Ok((kind, s, v))
     }
 
-    /// No walls in 3D.
+    /// An impactor shot at a wall: 2D only for now.
     pub fn place_on_wall(
         _: &[GrainInit],
         _: &WallSpec,
         _: &ImpactorSpec,
     ) -> Result<crate::impact::Placement<Point>, (&'static str, String)> {
-        Err(("target", NO_SURFACES.into()))
+        Err((
+            "target",
+            "an impactor shot at a wall is 2D only for now: place the bodies above the wall with a velocity".into(),
+        ))
     }
 
-    /// No surfaces in 3D scenes (refused by [`surface`]).
-    pub fn check_surface_overlaps(
-        _: &[SurfaceInit],
-        _: &[GrainInit],
-    ) -> Result<(), (usize, usize, String)> {
-        Ok(())
-    }
-
-    pub fn placement_field(_: &SurfaceInit) -> &'static str {
-        "position"
-    }
+    pub(crate) use super::scene::surfaces::{check_surface_overlaps, placement_field};
 
     /// Relaxation of an aggregate ([`super::relax`]).
     pub const RELAX: Option<super::scene::RelaxFn> = Some(super::relax::relax_with);

@@ -21,6 +21,7 @@ fn plane_scene(
     dimension: &str,
     v: &dyn Fn(f64, f64) -> String,
     t: &dyn Fn(f64) -> String,
+    extra: &str,
 ) -> String {
     format!(
         "(
@@ -45,6 +46,7 @@ fn plane_scene(
             from_direction: 1.2,
         )),
         Grain((material: \"ice\", radius: 1e-5, position: {p2}, velocity: {u2}, spin: {w2})),
+        {extra}
     ],
     run: (duration: 2e-8, time_step: (fixed: Some(2e-12)), snapshots: 11),
 )",
@@ -66,12 +68,56 @@ fn plane_scene(
 /// placement of the aggregate and the impactor, is in the loop too).
 #[test]
 fn a_scene_in_the_plane_runs_in_3d_as_in_2d() {
-    let two = plane_scene("", &|x, y| format!("({x:e}, {y:e})"), &|a| format!("{a:e}"));
-    let three = plane_scene(
-        "dimension: 3,",
-        &|x, y| format!("({x:e}, {y:e}, 0.0)"),
-        &|a| format!("(0.0, 0.0, {a:e})"),
+    plane_limit(&|_| String::new(), 3e6);
+}
+
+/// The same with a wall (x > -7.2e-5 cm free) and a fixed cuboid turned by
+/// 0.02 rad, each hit by a spinning grain (the cuboid a box of the same
+/// depth in z in 3D): the same contacts, wall contacts, positions, spins
+/// and ledger.
+#[test]
+fn a_scene_with_a_wall_and_an_obstacle_in_the_plane_runs_in_3d_as_in_2d() {
+    plane_limit(
+        &|(v, t)| {
+            format!(
+                "Wall((material: \"ice\", point: {p}, normal: {n})),
+        Grain((material: \"ice\", radius: 1e-5, position: {g0}, velocity: {u0}, spin: {w0})),
+        Obstacle((material: \"ice\", shape: Cuboid(half_extents: {h}), position: {o}, angle: {a})),
+        Grain((material: \"ice\", radius: 1e-5, position: {g1}, velocity: {u1}, spin: {w1})),",
+                p = v(-7.2e-5, 0.0),
+                n = v(1.0, 0.0),
+                g0 = v(-6e-5, 3e-5),
+                u0 = v(-800.0, 150.0),
+                w0 = t(-3e7),
+                h = v(2e-5, 2e-5).replace(", 0.0)", ", 2e-5)"),
+                o = v(6e-5, -9.1e-5),
+                a = t(0.02),
+                g1 = v(6e-5, -6e-5),
+                u1 = v(120.0, -500.0),
+                w1 = t(2e7),
+            )
+        },
+        3e7,
     );
+}
+
+/// Runs `plane_scene` with the bodies `extra(v, t)` in 2D and in 3D and
+/// compares them (see [`a_scene_in_the_plane_runs_in_3d_as_in_2d`]).
+/// How a scene writes a vector (x, y) and a turn about z.
+type Writers<'a> = (&'a dyn Fn(f64, f64) -> String, &'a dyn Fn(f64) -> String);
+
+/// Spins are compared to 1e-10 of `spin` (rad/s), the scene's largest.
+fn plane_limit(extra: &dyn Fn(Writers) -> String, spin: f64) {
+    let (v2, t2) = (
+        |x: f64, y: f64| format!("({x:e}, {y:e})"),
+        |a: f64| format!("{a:e}"),
+    );
+    let (v3, t3) = (
+        |x: f64, y: f64| format!("({x:e}, {y:e}, 0.0)"),
+        |a: f64| format!("(0.0, 0.0, {a:e})"),
+    );
+    let two = plane_scene("", &v2, &t2, &extra((&v2, &t2)));
+    let three = plane_scene("dimension: 3,", &v3, &t3, &extra((&v3, &t3)));
     let s2 = Scene::from_ron(&two, None).expect("2D parses");
     let s3 = Scene::from_ron(&three, None).expect("3D parses");
     let r2 = planar::scene::resolve_at(&s2, None, 0).expect("2D resolves");
@@ -103,7 +149,7 @@ fn a_scene_in_the_plane_runs_in_3d_as_in_2d() {
             assert_eq!(b.velocity[2], 0.0);
             // 1e-10 of the spin (6e-12 measured at t = 1.8e-8 s)
             assert!(
-                (a.spin - b.spin[2]).abs() < 1e-10 * a.spin.abs().max(3e6),
+                (a.spin - b.spin[2]).abs() < 1e-10 * a.spin.abs().max(spin),
                 "t = {}: {} against {:?}",
                 f2.time,
                 a.spin,
@@ -132,6 +178,11 @@ fn a_scene_in_the_plane_runs_in_3d_as_in_2d() {
     assert!(e3.stored.twisting.abs() < 1e-10 * e0);
     assert!(e3.dissipated.twisting.abs() < 1e-10 * e0);
     assert_eq!(o2.summary.final_contacts, o3.summary.final_contacts);
+    assert_eq!(o2.summary.wall_contacts, o3.summary.wall_contacts);
+    eprintln!(
+        "plane limit: wall contacts at the end {}",
+        o2.summary.wall_contacts
+    );
 }
 
 /// A 3D scene of two ice grains (1e-5 cm): one at (1e-4, -2e-4, 3e-4), the
@@ -338,23 +389,25 @@ fn bad_dimensions_fail_with_the_field() {
             Grain((material: \"ice\", radius: 1e-5, position: (0.0, 2e-5, 0.0))),
             Wall((material: \"ice\", point: (0.0, 0.0), normal: (0.0, 1.0))),
         ])".to_string(),
-            "bad.ron: field `bodies[1]`: walls are 2D only (this scene has dimension: 3)",
+            "bad.ron: field `bodies[1].point`: a 2-tuple in a 3D scene",
         ),
         (
             "(dimension: 3, bodies: [
             Grain((material: \"ice\", radius: 1e-5, position: (0.0, 2e-5, 0.0))),
-            Wall((material: \"ice\", point: (0.0, 0.0, 0.0), normal: (0.0, 1.0, 0.0))),
+            Wall((material: \"ice\", point: (0.0, 0.0, 0.0), normal: (0.0, 0.0, 0.0))),
         ])".to_string(),
-            "bad.ron: field `bodies[1]`: walls are 2D only (this scene has dimension: 3)",
+            "bad.ron: field `bodies[1].normal`: must be a finite non-zero vector, got (0, 0, 0)",
         ),
         (
             "(dimension: 3, bodies: [
             Grain((material: \"ice\", radius: 1e-5, position: (0.0, 2e-5, 0.0))),
             Obstacle((material: \"ice\", shape: Cuboid(half_extents: (1e-5, 1e-5, 1e-5)),
-                position: (0.0, -1e-5, 0.0), angle: (0.0, 0.0, 0.1),
+                position: (0.0, 0.5e-5, 0.0), angle: (0.0, 0.0, 0.1),
                 velocity: (1.0, 0.0, 0.0), spin: (0.0, 1.0, 0.0))),
         ])".to_string(),
-            "bad.ron: field `bodies[1]`: obstacles are 2D only (this scene has dimension: 3)",
+            // turned by 0.1 rad about z, its top face 1.5e-5 cos(0.1) - 1e-5
+            // below the grain centre: the grain reaches 5.0749e-6 cm into it
+            "bad.ron: field `bodies[1].position`: the obstacle overlaps bodies[0] by 5.0749e-6 cm",
         ),
         (
             "(dimension: 3, bodies: [
@@ -362,7 +415,7 @@ fn bad_dimensions_fail_with_the_field() {
             Obstacle((material: \"ice\", shape: Polyline(points: [(0.0, 0.0), (1e-5, 0.0)]),
                 position: (0.0, -1e-5), angle: 0.1)),
         ])".to_string(),
-            "bad.ron: field `bodies[1]`: obstacles are 2D only (this scene has dimension: 3)",
+            "bad.ron: field `bodies[1].shape`: polyline obstacles are 2D only (this scene has dimension: 3)",
         ),
         (
             "(bodies: [

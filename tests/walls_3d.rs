@@ -507,3 +507,47 @@ fn grain_stuck_to_a_dynamic_ball_conserves_momentum() {
     assert!((l1 - l0).length() < 1e-12 * scale * R);
     assert!(sim.ledger().kinetic_surfaces > 0.0);
 }
+
+/// scenes/walls/3d_grain_on_floor.ron passes `coag check`, round-trips
+/// through RON, and in its first 4e-7 s the grain stays on the floor and
+/// the aggregate lands (two bodies on the wall), the ledger closed to 1e-3.
+#[test]
+fn the_3d_wall_scene_checks_round_trips_and_runs() {
+    use coag::scene::Scene;
+    let f =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/walls/3d_grain_on_floor.ron");
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_coag"))
+        .arg("check")
+        .arg(&f)
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert_eq!(stdout.lines().last(), Some("ok"));
+    assert!(
+        stdout.contains("wall: ice, through (0, 0, 0) cm, normal (0, 0, 1)"),
+        "{stdout}"
+    );
+    let scene = Scene::load(&f).expect("loads");
+    assert_eq!(
+        scene,
+        Scene::from_ron(&scene.to_ron(), None).expect("reparses")
+    );
+    let p = spatial::scene::prepare(&scene, Some(&f)).expect("prepares");
+    let r = p.at(0).unwrap();
+    let mut control = scene.run_control_at(0);
+    control.duration = 4e-7;
+    control.snapshots = 0;
+    let out = spatial::run::run(&r, &control, &mut |_| {}).expect("runs");
+    let s = &out.summary;
+    eprintln!(
+        "3d_grain_on_floor: {} wall contacts, ledger error {:.2e}",
+        s.wall_contacts, s.max_ledger_error
+    );
+    assert!(s.wall_contacts >= 2, "{}", s.wall_contacts);
+    assert!(s.max_ledger_error < 1e-3);
+}

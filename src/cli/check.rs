@@ -33,9 +33,12 @@ pub(super) fn describe_surface(body: &Body) -> Option<String> {
             format!("{x:e}")
         }
     };
-    let p = |v: Coords| {
-        let [x, y]: [f64; 2] = v.to();
-        format!("({}, {})", num(x), num(y))
+    let p = |v: Coords| match v.components()[..] {
+        [x, y, z] => format!("({}, {}, {})", num(x), num(y), num(z)),
+        _ => {
+            let [x, y]: [f64; 2] = v.to();
+            format!("({}, {})", num(x), num(y))
+        }
     };
     match body {
         Body::Wall(w) => Some(format!(
@@ -49,6 +52,7 @@ pub(super) fn describe_surface(body: &Body) -> Option<String> {
                 ObstacleShape::Cuboid { half_extents } => {
                     format!("cuboid, half extents {} cm", p(*half_extents))
                 }
+                ObstacleShape::Ball { radius } => format!("ball, radius {} cm", num(*radius)),
                 ObstacleShape::Polyline { points } => {
                     format!("polyline of {} points", points.len())
                 }
@@ -57,7 +61,10 @@ pub(super) fn describe_surface(body: &Body) -> Option<String> {
                 format!(
                     ", velocity {} cm/s, spin {} rad/s",
                     p(o.velocity),
-                    num(o.spin.angle())
+                    match o.spin {
+                        coag::scene::Turn::Xyz(..) => o.spin.to_string(),
+                        _ => num(o.spin.angle()),
+                    }
                 )
             } else {
                 String::new()

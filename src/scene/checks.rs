@@ -34,10 +34,6 @@ pub(crate) fn finite(v: f64) -> Result<(), String> {
     }
 }
 
-pub(crate) fn finite2(v: (f64, f64)) -> Result<(), String> {
-    finite(v.0).and(finite(v.1))
-}
-
 pub(crate) fn positive(v: f64) -> Result<(), String> {
     if v.is_finite() && v > 0.0 {
         Ok(())

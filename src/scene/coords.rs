@@ -308,16 +308,10 @@ pub fn check_dimension(scene: &Scene, file: Option<&Path>) -> Result<usize, Scen
                     generator(f("projectile.generator"), g)?;
                 }
             }
-            Body::Wall(_) if dim == 3 => {
+            Body::Obstacle(o) if dim == 3 && matches!(o.shape, ObstacleShape::Polyline { .. }) => {
                 return Err(err(
-                    format!("bodies[{k}]"),
-                    "walls are 2D only (this scene has dimension: 3)".into(),
-                ))
-            }
-            Body::Obstacle(_) if dim == 3 => {
-                return Err(err(
-                    format!("bodies[{k}]"),
-                    "obstacles are 2D only (this scene has dimension: 3)".into(),
+                    f("shape"),
+                    "polyline obstacles are 2D only (this scene has dimension: 3)".into(),
                 ))
             }
             Body::Wall(w) => {
@@ -329,6 +323,7 @@ pub fn check_dimension(scene: &Scene, file: Option<&Path>) -> Result<usize, Scen
                     ObstacleShape::Cuboid { half_extents } => {
                         coords(f("shape.half_extents"), half_extents)?
                     }
+                    ObstacleShape::Ball { .. } => {}
                     ObstacleShape::Polyline { points } => {
                         for (i, p) in points.iter().enumerate() {
                             coords(f(&format!("shape.points[{i}]")), p)?;

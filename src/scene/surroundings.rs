@@ -1,19 +1,14 @@
-//! Walls and obstacles of a scene: their specs as written, their validation,
-//! the start overlap check against the grains, and the placement of an
-//! impactor shot at a wall.
+//! Walls and obstacles of a scene: their specs as written and the placement
+//! of an impactor shot at a wall (2D). Their validation and the start
+//! overlap check are the dimension's (`scene/dim/surfaces.rs`).
 
-use super::checks::{finite, finite2, positive};
 use super::{Coords, Turn};
 use crate::impact::{Aim, ImpactParameter, Placement, DEFAULT_GAP_FRACTION};
-use crate::world::{GrainInit, SurfaceInit, SurfaceShape};
-use rapier2d_f64::parry::math::{Pose2, Vector};
-use rapier2d_f64::parry::query::PointQuery;
-use rapier2d_f64::parry::shape::{Cuboid, Polyline};
+use crate::world::GrainInit;
 use serde::{Deserialize, Serialize};
 
-/// A fixed half-plane (cgs): the side `normal` points to is free, the wall
-/// is behind it. 2D only: its vectors parse in either length so that a 3D
-/// scene fails with "walls are 2D only" ([`super::check_dimension`]).
+/// A fixed half-plane (half-space in 3D; cgs): the side `normal` points to
+/// is free, the wall is behind it.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct WallSpec {
@@ -24,11 +19,6 @@ pub struct WallSpec {
     pub normal: Coords,
 }
 
-/// The default position and velocity of an obstacle: (0, 0).
-fn origin() -> Coords {
-    Coords::Xy(0.0, 0.0)
-}
-
 fn yes() -> bool {
     true
 }
@@ -37,21 +27,22 @@ fn is_true(b: &bool) -> bool {
     *b
 }
 
-/// A body that is not made of grains (cgs): a box or a line strip. 2D
-/// only, its vectors and turns parsed in either dimension as [`WallSpec`]'s.
+/// A body that is not made of grains (cgs): a box, a ball or (2D) a line
+/// strip.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ObstacleSpec {
     pub material: String,
     pub shape: ObstacleShape,
     /// Position of the shape's origin (cm).
-    #[serde(default = "origin")]
+    #[serde(default, skip_serializing_if = "Coords::is_zero")]
     pub position: Coords,
-    /// Rotation about `position` (rad, counter-clockwise).
+    /// Rotation about `position` (rad, counter-clockwise in 2D; a rotation
+    /// vector, axis times angle, in 3D).
     #[serde(default)]
     pub angle: Turn,
     /// Velocity (cm/s).
-    #[serde(default = "origin")]
+    #[serde(default, skip_serializing_if = "Coords::is_zero")]
     pub velocity: Coords,
     /// Spin (rad/s).
     #[serde(default)]
@@ -67,171 +58,11 @@ pub struct ObstacleSpec {
 pub enum ObstacleShape {
     /// A box centred on the origin.
     Cuboid { half_extents: Coords },
+    /// A disc (sphere in 3D) centred on the origin.
+    Ball { radius: f64 },
     /// Segments joining consecutive points (open unless the last point
-    /// repeats the first).
+    /// repeats the first). 2D only.
     Polyline { points: Vec<Coords> },
-}
-
-/// The plane vector of coordinates checked to be 2D.
-fn v2(p: Coords) -> [f64; 2] {
-    p.to()
-}
-
-/// The components of coordinates checked to be 2D.
-fn xy(p: Coords) -> (f64, f64) {
-    let [x, y] = v2(p);
-    (x, y)
-}
-
-/// A wall as a surface of the world, its fields checked (`field(name)`
-/// names them in errors).
-pub(crate) fn wall(
-    material: u32,
-    w: &WallSpec,
-    field: &dyn Fn(&str) -> String,
-) -> Result<SurfaceInit, (String, String)> {
-    finite2(xy(w.point)).map_err(|r| (field("point"), r))?;
-    nonzero(xy(w.normal)).map_err(|r| (field("normal"), r))?;
-    Ok(SurfaceInit::fixed(
-        material,
-        SurfaceShape::HalfSpace {
-            normal: v2(w.normal),
-        },
-        v2(w.point),
-    ))
-}
-
-/// An obstacle as a surface of the world, its fields checked.
-pub(crate) fn obstacle(
-    material: u32,
-    o: &ObstacleSpec,
-    field: &dyn Fn(&str) -> String,
-) -> Result<SurfaceInit, (String, String)> {
-    let shape = match &o.shape {
-        ObstacleShape::Cuboid { half_extents: h } => {
-            let [hx, hy] = v2(*h);
-            positive(hx)
-                .and(positive(hy))
-                .map_err(|r| (field("shape.half_extents"), r))?;
-            SurfaceShape::Cuboid {
-                half_extents: v2(*h),
-            }
-        }
-        ObstacleShape::Polyline { points } => {
-            if points.len() < 2 {
-                return Err((
-                    field("shape.points"),
-                    format!("a polyline needs at least 2 points, got {}", points.len()),
-                ));
-            }
-            for (i, p) in points.iter().enumerate() {
-                finite2(xy(*p)).map_err(|r| (field(&format!("shape.points[{i}]")), r))?;
-                if i > 0 && points[i - 1] == *p {
-                    return Err((
-                        field(&format!("shape.points[{i}]")),
-                        format!("repeats points[{}]: a segment of zero length", i - 1),
-                    ));
-                }
-            }
-            if !o.fixed {
-                return Err((
-                    field("fixed"),
-                    "a polyline has no area, so no mass: a dynamic obstacle must be a Cuboid"
-                        .into(),
-                ));
-            }
-            SurfaceShape::Polyline {
-                points: points.iter().copied().map(v2).collect(),
-            }
-        }
-    };
-    finite2(xy(o.position)).map_err(|r| (field("position"), r))?;
-    finite(o.angle.angle()).map_err(|r| (field("angle"), r))?;
-    finite2(xy(o.velocity)).map_err(|r| (field("velocity"), r))?;
-    finite(o.spin.angle()).map_err(|r| (field("spin"), r))?;
-    Ok(SurfaceInit {
-        material,
-        shape,
-        position: v2(o.position),
-        angle: o.angle.angle(),
-        velocity: v2(o.velocity),
-        spin: o.spin.angle(),
-        fixed: o.fixed,
-    })
-}
-
-/// The field of a surface's body that a start overlap is reported on.
-pub(crate) fn placement_field(s: &SurfaceInit) -> &'static str {
-    match s.shape {
-        SurfaceShape::HalfSpace { .. } => "point",
-        _ => "position",
-    }
-}
-
-/// Depth (cm) by which the disk at `centre` of radius `r` reaches into the
-/// surface: r minus the distance of the centre from the surface (plus that
-/// distance for a centre inside a cuboid). Negative: apart.
-pub(crate) fn penetration(s: &SurfaceInit, centre: [f64; 2], r: f64) -> f64 {
-    let pose = Pose2::new(Vector::new(s.position[0], s.position[1]), s.angle);
-    let pt = Vector::new(centre[0], centre[1]);
-    match &s.shape {
-        SurfaceShape::HalfSpace { normal } => {
-            let n = Vector::new(normal[0], normal[1]).normalize();
-            r - n.dot(pt - pose.translation)
-        }
-        SurfaceShape::Cuboid { half_extents } => {
-            let shape = Cuboid::new(Vector::new(half_extents[0], half_extents[1]));
-            let proj = shape.project_point(&pose, pt, false);
-            let d = (proj.point - pt).length();
-            if proj.is_inside {
-                r + d
-            } else {
-                r - d
-            }
-        }
-        SurfaceShape::Ball { radius } => r - ((pt - pose.translation).length() - radius),
-        SurfaceShape::Polyline { points } => {
-            let shape = Polyline::new(
-                points.iter().map(|p| Vector::new(p[0], p[1])).collect(),
-                None,
-            );
-            let proj = shape.project_point(&pose, pt, false);
-            r - (proj.point - pt).length()
-        }
-    }
-}
-
-fn nonzero(v: (f64, f64)) -> Result<(), String> {
-    if v.0.is_finite() && v.1.is_finite() && (v.0 != 0.0 || v.1 != 0.0) {
-        Ok(())
-    } else {
-        Err(format!(
-            "must be a finite non-zero vector, got ({}, {})",
-            v.0, v.1
-        ))
-    }
-}
-
-/// A grain reaching into a surface at the start is an error (grains may
-/// touch a surface, their contact made at zero overlap, as the world
-/// requires): `(surface, grain, reason)`.
-pub(crate) fn check_surface_overlaps(
-    surfaces: &[SurfaceInit],
-    grains: &[GrainInit],
-) -> Result<(), (usize, usize, String)> {
-    for (s, surface) in surfaces.iter().enumerate() {
-        for (g, grain) in grains.iter().enumerate() {
-            let depth = penetration(surface, grain.position, grain.radius);
-            if depth > 0.0 {
-                return Err((
-                    s,
-                    g,
-                    format!("by {depth:.4e} cm (grains may touch a wall or obstacle at the start, not reach into it)"),
-                ));
-            }
-        }
-    }
-    Ok(())
 }
 
 /// Where an impactor (grains about its centre of mass) starts to hit the
@@ -309,6 +140,8 @@ pub(crate) fn place_on_wall(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::planar::scene::surfaces::penetration;
+    use crate::world::{SurfaceInit, SurfaceShape};
 
     fn surface(shape: SurfaceShape, position: [f64; 2], angle: f64) -> SurfaceInit {
         SurfaceInit {

@@ -9,6 +9,7 @@ use std::path::Path;
 
 mod place;
 mod prepared;
+pub(crate) mod surfaces;
 pub use prepared::{BodyInfo, ImpactInfo, Prepared, Resolved};
 
 use super::world::GrainInit;
