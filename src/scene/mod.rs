@@ -40,20 +40,22 @@
 //!   parameter across the motion), it moves at `speed` in either frame, and
 //!   `from_direction` must point into the free side (the angle of incidence
 //!   from the normal is the angle between the two, below 90 degrees).
-//! - `Wall((material, point, normal))`: a fixed half-plane through `point`
-//!   (cm), free on the side `normal` points to (need not be unit; finite,
-//!   not zero).
+//! - `Wall((material, point, normal))`: a fixed half-plane (half-space in
+//!   3D) through `point` (cm), free on the side `normal` points to (need not
+//!   be unit; finite, not zero).
 //! - `Obstacle((material, shape, position, angle, velocity, spin, fixed))`: a
 //!   body that is not made of grains, `shape: Cuboid(half_extents: (hx, hy))`
-//!   (cm, centred on `position`) or `Polyline(points: [(x, y), ...])` (cm,
-//!   relative to `position`, turned by `angle` rad). `fixed: true` (default)
-//!   moves it at its `velocity` without being pushed; `fixed: false` makes a
-//!   dynamic Cuboid, its mass from the material density.
+//!   or `Ball(radius: r)` (cm, centred on `position`) or `Polyline(points:
+//!   [(x, y), ...])` (cm, relative to `position`, turned by `angle` rad; 2D
+//!   only). `fixed: true` (default) moves it at its `velocity` without being
+//!   pushed; `fixed: false` makes a dynamic Cuboid or Ball, its mass from
+//!   the material density.
 //!
 //! Walls and obstacles have no grains. A grain may touch one at the start
 //! (the contact is made at zero overlap) but not reach into it. A dynamic
 //! obstacle's mass is its density times its area times
-//! [`crate::world::SURFACE_THICKNESS`] smallest grain radii.
+//! [`crate::world::SURFACE_THICKNESS`] smallest grain radii in 2D, its
+//! density times its volume in 3D.
 //!
 //! # Dimension
 //! `dimension: 2` (default) or `3` ([`check_dimension`]): in 3D every
@@ -63,8 +65,9 @@
 //! (need not be unit) or an angle in the x-y plane ([`Turn`]); a `Random`
 //! impact parameter is uniform over the disk of the target's cross-section
 //! ([`crate::impact`]); generators build 3D aggregates. A wrong length is an
-//! error naming the field. Walls and obstacles are 2D only (written with 2-
-//! or 3-tuples, the error names the body). The 3D scene is prepared and run by
+//! error naming the field. Walls are half-spaces, an obstacle's `angle` is
+//! a rotation vector and its `spin` a vector; a `Polyline` obstacle and an
+//! impactor shot at a wall are 2D only. The 3D scene is prepared and run by
 //! [`crate::spatial::scene`] and [`crate::spatial::run`]; [`Scene::prepare`]
 //! is the 2D one ([`crate::planar::scene`]).
 //!
