@@ -356,10 +356,10 @@ pub mod face {
 
 /// What a scene needs of the dimension: the aggregates' point and shape
 /// statistics, the rigid placement of an aggregate, spins and directions as
-/// written, the surfaces (2D only) and relaxation.
+/// written, the surfaces and relaxation.
 pub(crate) mod scene_face {
-    use super::world::{GrainInit, SurfaceInit};
-    use crate::scene::{AggregateSpec, Body, BodyKind, ImpactorSpec, Turn, WallSpec};
+    use super::world::GrainInit;
+    use crate::scene::{AggregateSpec, ImpactorSpec, Turn, WallSpec};
 
     pub type Point = [f64; 2];
     pub type Shape = crate::aggregate::ShapeStats;
@@ -398,22 +398,6 @@ pub(crate) mod scene_face {
         }
     }
 
-    /// A wall or obstacle body as a surface, with its kind and velocity.
-    pub fn surface(
-        material: u32,
-        b: &Body,
-        field: &dyn Fn(&str) -> String,
-    ) -> Result<(BodyKind, SurfaceInit, [f64; 2]), (String, String)> {
-        use super::scene::surfaces::{obstacle, wall};
-        let (kind, s) = match b {
-            Body::Wall(w) => (BodyKind::Wall, wall(material, w, field)?),
-            Body::Obstacle(o) => (BodyKind::Obstacle, obstacle(material, o, field)?),
-            _ => unreachable!("only walls and obstacles are surfaces"),
-        };
-        let v = s.velocity;
-        Ok((kind, s, v))
-    }
-
     /// The placement of impactor `imp` shot at wall `w`.
     pub fn place_on_wall(
         grains: &[GrainInit],
@@ -431,7 +415,7 @@ pub(crate) mod scene_face {
         )
     }
 
-    pub(crate) use super::scene::surfaces::{check_surface_overlaps, placement_field};
+    pub(crate) use super::scene::surfaces::{check_surface_overlaps, placement_field, surface};
 
     /// Relaxation of an aggregate.
     pub const RELAX: Option<super::scene::RelaxFn> = Some(crate::relax::relax_with);

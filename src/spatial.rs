@@ -392,8 +392,8 @@ pub mod face {
 /// in 3D, positions as 3-vectors, orientations as rotation vectors, spins
 /// as world-frame vectors; walls and obstacles (no impactor shot at a wall).
 pub(crate) mod scene_face {
-    use super::world::{GrainInit, SurfaceInit};
-    use crate::scene::{AggregateSpec, Body, BodyKind, ImpactorSpec, Turn, WallSpec};
+    use super::world::GrainInit;
+    use crate::scene::{AggregateSpec, ImpactorSpec, Turn, WallSpec};
     use glam::{DQuat, DVec3};
 
     pub type Point = [f64; 3];
@@ -454,22 +454,6 @@ pub(crate) mod scene_face {
         }
     }
 
-    /// A wall or obstacle body as a surface, with its kind and velocity.
-    pub fn surface(
-        material: u32,
-        b: &Body,
-        field: &dyn Fn(&str) -> String,
-    ) -> Result<(BodyKind, SurfaceInit, [f64; 3]), (String, String)> {
-        use super::scene::surfaces::{obstacle, wall};
-        let (kind, s) = match b {
-            Body::Wall(w) => (BodyKind::Wall, wall(material, w, field)?),
-            Body::Obstacle(o) => (BodyKind::Obstacle, obstacle(material, o, field)?),
-            _ => unreachable!("only walls and obstacles are surfaces"),
-        };
-        let v = s.velocity;
-        Ok((kind, s, v))
-    }
-
     /// An impactor shot at a wall: 2D only for now.
     pub fn place_on_wall(
         _: &[GrainInit],
@@ -482,7 +466,7 @@ pub(crate) mod scene_face {
         ))
     }
 
-    pub(crate) use super::scene::surfaces::{check_surface_overlaps, placement_field};
+    pub(crate) use super::scene::surfaces::{check_surface_overlaps, placement_field, surface};
 
     /// Relaxation of an aggregate ([`super::relax`]).
     pub const RELAX: Option<super::scene::RelaxFn> = Some(super::relax::relax_with);

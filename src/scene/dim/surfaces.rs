@@ -7,7 +7,22 @@ use super::super::rapier::prelude::*;
 use super::super::scene_face as sf;
 use super::super::world::{GrainInit, SurfaceInit, SurfaceShape};
 use crate::scene::checks::{finite_coords, finite_turn, positive};
-use crate::scene::{ObstacleShape, ObstacleSpec, WallSpec};
+use crate::scene::{Body, BodyKind, ObstacleShape, ObstacleSpec, WallSpec};
+
+/// A wall or obstacle body as a surface, with its kind and velocity.
+pub(crate) fn surface(
+    material: u32,
+    b: &Body,
+    field: &dyn Fn(&str) -> String,
+) -> Result<(BodyKind, SurfaceInit, Coords), (String, String)> {
+    let (kind, s) = match b {
+        Body::Wall(w) => (BodyKind::Wall, wall(material, w, field)?),
+        Body::Obstacle(o) => (BodyKind::Obstacle, obstacle(material, o, field)?),
+        _ => unreachable!("only walls and obstacles are surfaces"),
+    };
+    let v = s.velocity;
+    Ok((kind, s, v))
+}
 
 /// A wall as a surface of the world, its fields checked (`field(name)`
 /// names them in errors).
