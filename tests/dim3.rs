@@ -2,6 +2,9 @@
 //! loop energy, the 2D limit, the ledger with every channel, invariance
 //! under a rotation, translation and boost.
 
+#[path = "common/planar_limit.rs"]
+mod planar_limit;
+
 use coag::collide::TwoGrains;
 use coag::contact::{ModelOptions, PullOff};
 use coag::material::Material;
@@ -123,18 +126,11 @@ fn planar_limit_of_3d_is_2d() {
             assert!((a.spin - b.spin[2]).abs() < 1e-10 * 3.0e7);
         }
         let (l2, l3) = (s2.ledger(), s3.ledger());
-        let e0 = l2.initial_kinetic;
-        for (x, y) in [
-            (l2.kinetic(), l3.kinetic()),
-            (l2.stored.total(), l3.stored.total()),
-            (l2.dissipated.rolling, l3.dissipated.rolling),
-            (l2.dissipated.sliding, l3.dissipated.sliding),
-            (l2.dissipated.breaking, l3.dissipated.breaking),
-            (l2.relative_error * e0, l3.relative_error * e0),
-        ] {
-            assert!((x - y).abs() < 1e-10 * e0, "{x} against {y}");
-        }
-        assert!(l3.dissipated.twisting.abs() < 1e-10 * e0);
+        let d = planar_limit::ledger_difference(&l2, &l3);
+        assert!(
+            d < 1e-10,
+            "ledgers differ by {d:e} of the initial kinetic energy"
+        );
     }
     assert!(
         touched >= 2,

@@ -6,6 +6,8 @@
 //! 2D limit, the ledger with every channel slipping, a dynamic obstacle's
 //! momentum.
 
+#[path = "common/planar_limit.rs"]
+mod planar_limit;
 #[path = "walls_common/mod.rs"]
 mod walls_common;
 
@@ -389,19 +391,7 @@ fn planar_limit_of_a_3d_floor_is_the_2d_floor() {
             }
             worst[1] = worst[1].max((p.spin - q.spin[2]).abs() / 2e7);
         }
-        let (l2, l3) = (a.ledger(), b.ledger());
-        let e0 = l2.initial_kinetic;
-        for (x, y) in [
-            (l2.kinetic(), l3.kinetic()),
-            (l2.stored.total(), l3.stored.total()),
-            (l2.dissipated.rolling, l3.dissipated.rolling),
-            (l2.dissipated.sliding, l3.dissipated.sliding),
-            (l2.dissipated.breaking, l3.dissipated.breaking),
-            (l2.relative_error * e0, l3.relative_error * e0),
-        ] {
-            worst[2] = worst[2].max((x - y).abs() / e0);
-        }
-        assert!(l3.dissipated.twisting.abs() < 1e-10 * e0);
+        worst[2] = worst[2].max(planar_limit::ledger_difference(&a.ledger(), &b.ledger()));
     }
     eprintln!("3D floor in the plane against 2D: worst differences (position / R, spin / 2e7 rad/s, ledger / E0) {worst:?}");
     assert!(on_wall >= 1, "the grains reached the floor");
