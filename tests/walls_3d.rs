@@ -570,3 +570,70 @@ fn the_3d_wall_scene_checks_round_trips_and_runs() {
     assert!(s.wall_contacts >= 2, "{}", s.wall_contacts);
     assert!(s.max_ledger_error < 1e-3);
 }
+
+/// A floor given to the plugin as a triangle mesh (two triangles, a
+/// collider without a body, registered with `Adhesion::add_surface`) is the
+/// half-space floor: a grain thrown at it bounces with the same velocity
+/// (to 1e-12) and the same ledger.
+#[test]
+fn a_trimesh_floor_is_the_half_space_floor() {
+    use coag::spatial::rapier::prelude::{ColliderBuilder, SharedShape};
+    let ice = Material::by_name("ice").unwrap();
+    let vc = walls_common::loop_velocity(&ice, R, PullOff::Displacement);
+    let g = grain(
+        DVec3::new(0.0, 0.0, 1.001 * R),
+        DVec3::new(0.2, 0.1, -1.5) * vc,
+        DVec3::new(1e8, -2e8, 3e8),
+    );
+    let c = TimeStepControl {
+        fixed: Some(2e-12),
+        ..TimeStepControl::default()
+    };
+    let o = ModelOptions::default();
+    let plane = SurfaceInit::fixed(
+        0,
+        SurfaceShape::HalfSpace {
+            normal: [0.0, 0.0, 1.0],
+        },
+        [0.0; 3],
+    );
+    let mut a = sim_with(&ice, std::slice::from_ref(&g), vec![plane], o, &c);
+    let mut b = sim_with(&ice, &[g], vec![], o, &c);
+    let l = 1e-3 / b.units().length;
+    let mesh = SharedShape::trimesh(
+        vec![
+            DVec3::new(-l, -l, 0.0),
+            DVec3::new(l, -l, 0.0),
+            DVec3::new(l, l, 0.0),
+            DVec3::new(-l, l, 0.0),
+        ],
+        vec![[0, 1, 2], [0, 2, 3]],
+    )
+    .unwrap();
+    let h = b.world.colliders.insert(ColliderBuilder::new(mesh).build());
+    b.adhesion.add_surface(&b.world.colliders, h, 0).unwrap();
+    b.adhesion.invalidate_state();
+    let mut touched = false;
+    for _ in 0..4000 {
+        a.step().unwrap();
+        b.step().unwrap();
+        assert_eq!(a.wall_contacts(), b.wall_contacts(), "t = {}", a.time());
+        touched |= a.wall_contacts() > 0;
+    }
+    assert!(touched && a.wall_contacts() == 0, "bounced");
+    let (va, vb) = (
+        DVec3::from_array(a.grain_state(0).velocity),
+        DVec3::from_array(b.grain_state(0).velocity),
+    );
+    let (la, lb) = (a.ledger(), b.ledger());
+    eprintln!(
+        "trimesh floor: velocity difference {:.2e} of |v|, dissipated {:?} against {:?}",
+        (va - vb).length() / va.length(),
+        la.dissipated,
+        lb.dissipated
+    );
+    assert!((va - vb).length() < 1e-12 * va.length());
+    assert!((la.dissipated.rolling - lb.dissipated.rolling).abs() <= 1e-12 * la.initial_kinetic);
+    assert!((la.dissipated.sliding - lb.dissipated.sliding).abs() <= 1e-12 * la.initial_kinetic);
+    assert!((la.dissipated.twisting - lb.dissipated.twisting).abs() <= 1e-12 * la.initial_kinetic);
+}
