@@ -234,7 +234,7 @@ impl Adhesion {
         );
         let c = self.units.contact_material(&c);
         let flat = PairModel::flat(&c, r, &self.options);
-        face::pair_model(flat, &c, self.options.sliding_slip)
+        face::pair_model(flat, &c, &self.options)
     }
 
     pub(super) fn flat_model_for(&mut self, grain: GrainId, surface: SurfaceId) -> u32 {

@@ -158,7 +158,9 @@ impl PairModel {
         };
         let delta = self.radius_i - g.distance;
         let (mut out, fn_total, ft) =
-            self.evaluate_with([delta, root, dt], pointers, tangential, || g.normal_speed)?;
+            self.evaluate_with::<2, _, _, _, _>([delta, root, dt], pointers, tangential, || {
+                g.normal_speed
+            })?;
         out.force_j = g.normal * fn_total + ft;
         Some(out)
     }
