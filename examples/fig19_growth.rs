@@ -76,7 +76,7 @@ impl Aggregates<'_> {
             run.label,
             a.len(),
             100.0 * run.porosity,
-            100.0 * run.porosity_gyration
+            100.0 * run.porosity_gyration.unwrap_or(f64::NAN)
         );
         let mut chart = ChartBuilder::on(area)
             .caption(caption, (FONT, 18))

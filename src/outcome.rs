@@ -239,13 +239,13 @@ fn compaction(frame: &Frame, grains: &[GrainId]) -> Compaction {
     }
 }
 
-/// Largest non-rigid displacement (in radii) of `grains` between two frames,
-/// after the least-squares rigid motion, mass weighted ([`Point::fit_rotation`]:
-/// 2D Procrustes, 3D Kabsch).
-pub fn max_nonrigid_displacement(a: &Frame, b: &Frame, grains: &[GrainId]) -> f64 {
-    if grains.len() < 2 {
-        return 0.0;
-    }
+/// The weights (masses in `a`) and positions of `grains` in frames `a` and
+/// `b` about their mass centres: the pairs of the rigid fit.
+pub(crate) fn centred_pairs(
+    a: &Frame,
+    b: &Frame,
+    grains: &[GrainId],
+) -> Vec<(f64, face::Coords, face::Coords)> {
     let w = |g: GrainId| a.grains[g as usize].mass;
     let (mut ca, mut cb, mut m) = (face::Coords::default(), face::Coords::default(), 0.0);
     for &g in grains {
@@ -260,14 +260,23 @@ pub fn max_nonrigid_displacement(a: &Frame, b: &Frame, grains: &[GrainId]) -> f6
         ca[k] /= m;
         cb[k] /= m;
     }
-    // weights and positions about the two mass centres
-    let centred: Vec<(f64, face::Coords, face::Coords)> = grains
+    grains
         .iter()
         .map(|&g| {
             let (pa, pb) = (a.grains[g as usize].position, b.grains[g as usize].position);
             (w(g), sub(pa, ca), sub(pb, cb))
         })
-        .collect();
+        .collect()
+}
+
+/// Largest non-rigid displacement (in radii) of `grains` between two frames,
+/// after the least-squares rigid motion, mass weighted ([`Point::fit_rotation`]:
+/// 2D Procrustes, 3D Kabsch).
+pub fn max_nonrigid_displacement(a: &Frame, b: &Frame, grains: &[GrainId]) -> f64 {
+    if grains.len() < 2 {
+        return 0.0;
+    }
+    let centred = centred_pairs(a, b, grains);
     let rotation = face::Coords::fit_rotation(&centred);
     grains
         .iter()

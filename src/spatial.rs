@@ -32,6 +32,9 @@ pub mod convergence;
 #[path = "experiment.rs"]
 pub mod experiment;
 #[allow(clippy::duplicate_mod)]
+#[path = "growth/sim.rs"]
+pub mod growth;
+#[allow(clippy::duplicate_mod)]
 #[path = "outcome.rs"]
 pub mod outcome;
 #[allow(clippy::duplicate_mod)]

@@ -2,10 +2,13 @@
 //! limit against hit and stick, and `Simulation::add_grain`.
 
 use coag::contact::normal::overlap_ratio;
-use coag::growth::report::{stick_tree, NetworkComparison, Reference};
+use coag::growth::report::{agreeing_impacts, stick_tree, NetworkComparison, Reference};
 use coag::growth::{grow, grow_all, GrowthRun, GrowthScene, GrowthSetup};
 use coag::material::{ContactMaterial, Material};
 use coag::world::{GrainInit, SimError, Simulation, TimeStepControl};
+
+mod common;
+use common::coag;
 
 /// A short sequence of 0.05 - 0.1 micron ice grains (narrow, so that the
 /// time step stays long), both velocity models.
@@ -100,11 +103,7 @@ fn low_velocity_keeps_the_hit_and_stick_network() {
     assert_eq!(rolled, own.extra.len());
     // against the BPCA built from the same sequence
     let reference = Reference::of(&s).unwrap();
-    let agree = run
-        .impacts
-        .iter()
-        .take_while(|i| reference.contacts.contains(&(i.partner, i.impact)))
-        .count();
+    let agree = agreeing_impacts(&run, &reference);
     println!(
         "first {agree} of {} impacts stuck where the BPCA put them; networks: {:?}",
         run.impacts.len(),
@@ -194,17 +193,6 @@ fn coag_grow_runs_a_scene_and_explains_bad_ones() {
         runs: [(label: "low", velocity: Low(10.0))],
         settle: (max_duration: 5e-8),
     )"#;
-    let coag = |args: &[&str]| {
-        let out = std::process::Command::new(env!("CARGO_BIN_EXE_coag"))
-            .args(args)
-            .output()
-            .unwrap();
-        (
-            out.status.code().unwrap_or(-1),
-            String::from_utf8_lossy(&out.stdout).to_string(),
-            String::from_utf8_lossy(&out.stderr).to_string(),
-        )
-    };
     let scene = dir.join("g.ron");
     std::fs::write(&scene, good).unwrap();
     let out_dir = dir.join("out");
@@ -232,21 +220,15 @@ fn coag_grow_runs_a_scene_and_explains_bad_ones() {
     let (code, _, stderr) = coag(&["grow", bad.to_str().unwrap()]);
     assert_eq!(code, 2);
     assert!(stderr.contains("field `distribution.a_min`"), "{stderr}");
-    // 3D growth scenes are refused, naming the file and the field
-    for (dim, why) in [("3", "3D growth: not yet"), ("4", "must be 2 or 3, got 4")] {
-        std::fs::write(
-            &bad,
-            good.replace("seed: 1,", &format!("seed: 1, dimension: {dim},")),
-        )
-        .unwrap();
-        let (code, stdout, stderr) = coag(&["grow", bad.to_str().unwrap()]);
-        assert_eq!(code, 2, "{stderr}");
-        assert!(stdout.is_empty(), "{stdout}");
-        assert!(
-            stderr.contains("bad.ron: field `dimension`") && stderr.contains(why),
-            "{stderr}"
-        );
-    }
+    // a dimension other than 2 or 3 is refused, naming the file and the field
+    std::fs::write(&bad, good.replace("seed: 1,", "seed: 1, dimension: 4,")).unwrap();
+    let (code, stdout, stderr) = coag(&["grow", bad.to_str().unwrap()]);
+    assert_eq!(code, 2, "{stderr}");
+    assert!(stdout.is_empty(), "{stdout}");
+    assert!(
+        stderr.contains("bad.ron: field `dimension`") && stderr.contains("must be 2 or 3, got 4"),
+        "{stderr}"
+    );
     std::fs::remove_dir_all(&dir).unwrap();
 }
 

@@ -143,17 +143,23 @@ impl Point for [f64; 2] {
     }
 
     fn fit_rotation(pairs: &[(f64, Self, Self)]) -> Self::Rotation {
-        let (mut s, mut c) = (0.0, 0.0);
-        for &(w, p, q) in pairs {
-            s += w * (p[0] * q[1] - p[1] * q[0]);
-            c += w * (p[0] * q[0] + p[1] * q[1]);
-        }
-        s.atan2(c).sin_cos()
+        fit_angle(pairs).sin_cos()
     }
 
     fn angle(u: Self, w: Self) -> f64 {
         (u[0] * w[1] - u[1] * w[0]).atan2(u[0] * w[0] + u[1] * w[1])
     }
+}
+
+/// The angle (rad) of the 2D rigid fit (module doc): atan2(sum w p x q,
+/// sum w p . q) over the weighted pairs (w, p, q).
+pub fn fit_angle(pairs: &[(f64, [f64; 2], [f64; 2])]) -> f64 {
+    let (mut s, mut c) = (0.0, 0.0);
+    for &(w, p, q) in pairs {
+        s += w * (p[0] * q[1] - p[1] * q[0]);
+        c += w * (p[0] * q[0] + p[1] * q[1]);
+    }
+    s.atan2(c)
 }
 
 /// A right-handed orthonormal basis (e1, e2) normal to the unit vector `u`

@@ -1,11 +1,12 @@
 use super::CliResult;
-use coag::growth::report::{self, GrowthResult};
-use coag::growth::{GrowthSetup, ImpactRecord};
+use coag::growth::report::{self, GrowthResultOf};
+use coag::growth::{GrowthPoint, GrowthSetup, ImpactRecord};
 use std::path::PathBuf;
 
 #[derive(clap::Args)]
 pub struct Args {
-    /// Growth scene file (RON), e.g. scenes/growth/fig19.ron.
+    /// Growth scene file (RON), e.g. scenes/growth/fig19.ron (2D) or
+    /// scenes/growth/bpca3d.ron (3D, `dimension: 3`).
     pub scene: PathBuf,
     /// Output folder for growth.json (overrides the scene's `output`).
     #[arg(long)]
@@ -20,6 +21,14 @@ pub struct Args {
 
 pub fn run(args: Args) -> CliResult {
     let setup = GrowthSetup::load(&args.scene)?;
+    match setup.dimension() {
+        3 => grow::<[f64; 3]>(args, &setup),
+        _ => grow::<[f64; 2]>(args, &setup),
+    }
+}
+
+/// Grows the scene's aggregates in `V`'s dimension, the scene's.
+fn grow<V: GrowthPoint>(args: Args, setup: &GrowthSetup) -> CliResult {
     let n = setup.plan.len();
     let quiet = args.quiet;
     let progress = move |label: &str, r: &ImpactRecord| {
@@ -39,7 +48,7 @@ pub fn run(args: Args) -> CliResult {
             );
         }
     };
-    let result = GrowthResult::run(&setup, &progress)?;
+    let result = GrowthResultOf::<V>::run(setup, &progress)?;
     let out = args.output.or_else(|| setup.output());
     if let Some(dir) = &out {
         let path = result.save(dir)?;

@@ -136,16 +136,19 @@
 pub mod plan;
 pub mod report;
 pub mod scene;
+pub mod space;
 pub mod turbulence;
 
-pub use plan::{Aim, Hit, ImpactPlan};
+pub use plan::{Aim, Aim3, Hit, ImpactPlan};
 pub use scene::{Cooling, Distribution, GrowthScene, GrowthSetup, RunSpec};
+pub use space::GrowthPoint;
 pub use turbulence::{Body, PairForm, Turbulence, VelocityModel};
 
-/// Grows the aggregate of one run (2D; [`crate::planar::growth`]).
+/// Grows the aggregate of one run (2D; [`crate::planar::growth`]; 3D:
+/// [`crate::spatial::growth::grow`]).
 pub use crate::planar::growth::grow;
 
-use crate::aggregate::{Aggregate, AggregateError};
+use crate::aggregate::{AggregateError, AggregateOf};
 use crate::energy::Dissipated;
 use crate::outcome_common::Finish;
 use crate::plugin::GrainId;
@@ -171,17 +174,26 @@ pub struct ImpactRecord {
     pub e_break: f64,
     /// Grains in the aggregate before the impact.
     pub aggregate_grains: usize,
-    /// Candidate line used, its direction angle (in the aggregate's frame)
-    /// and offset fraction.
+    /// Candidate line used, its direction angle (in the aggregate's frame;
+    /// 3D: the azimuth in (-pi, pi], with the polar angle from +z in
+    /// [0, pi]) and offset fraction (2D signed, 3D |b| / (B + r) in [0, 1)).
     pub candidate: usize,
     pub phi: f64,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub polar: Option<f64>,
     pub fraction: f64,
     /// Orientation of the aggregate's frame at the impact, and the angle by
     /// which the impact (and cooling) turned it (rad, best rigid fit of the
     /// grains to their positions before, the new one stuck where it first
-    /// touched).
+    /// touched). 3D: the rotation angles in [0, pi], with the rotation
+    /// vectors (axis times angle, world frame); the orientation after the
+    /// impact is the turn composed on the left of the one before.
     pub orientation: f64,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub orientation_vector: Option<[f64; 3]>,
     pub turned: f64,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub turned_vector: Option<[f64; 3]>,
     /// Impact index of the grain touched first (the hit-and-stick partner
     /// on this aggregate), and its radius.
     pub partner: u32,
@@ -211,9 +223,10 @@ pub struct ImpactRecord {
     /// Broken contacts, internal new contacts, or a displacement above
     /// [`VISIBLE_DISPLACEMENT`](crate::outcome::VISIBLE_DISPLACEMENT).
     pub restructured: bool,
-    /// Hull porosity before, with the grain stuck where it first touched at
-    /// the JKR equilibrium overlap (hit and stick, the rest of the aggregate
-    /// as it was), and after (once the impact is over, before cooling).
+    /// Porosity (2D hull, 3D 1 - filling factor: [`GrowthPoint::porosity`])
+    /// before, with the grain stuck where it first touched at the JKR
+    /// equilibrium overlap (hit and stick, the rest of the aggregate as it
+    /// was), and after (once the impact is over, before cooling).
     pub porosity_before: f64,
     pub porosity_hit_and_stick: f64,
     pub porosity_after: f64,
@@ -231,21 +244,25 @@ pub struct ImpactRecord {
     pub cooling_energy: f64,
 }
 
-/// A grown aggregate and how it grew.
+/// A grown aggregate and how it grew, in the plane (`[f64; 2]`) or in space.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct GrowthRun {
+#[serde(rename = "GrowthRun")]
+pub struct GrowthRunOf<V> {
     pub label: String,
     pub velocity: VelocityModel,
     pub impacts: Vec<ImpactRecord>,
     /// The final aggregate; each grain's tag is its impact index.
-    pub aggregate: Aggregate,
+    pub aggregate: AggregateOf<V>,
     /// Bonded contacts as (impact index, impact index), smaller first, sorted.
     pub contacts: Vec<(u32, u32)>,
     /// Impact indices of all lost grains, in order of loss.
     pub lost: Vec<u32>,
-    /// Hull porosity 1 - A_disks / A_hull and gyration porosity of the final aggregate.
+    /// Porosity of the final aggregate ([`GrowthPoint::porosity`]: 2D hull
+    /// porosity 1 - A_disks / A_hull, 3D 1 - filling factor), and the 2D
+    /// gyration porosity (none in 3D).
     pub porosity: f64,
-    pub porosity_gyration: f64,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub porosity_gyration: Option<f64>,
     /// Simulated time and steps, impacts and cooling included.
     pub simulated_time: f64,
     pub steps: u64,
@@ -253,10 +270,17 @@ pub struct GrowthRun {
     pub wall_seconds: f64,
 }
 
+/// A run grown in the plane.
+pub type GrowthRun = GrowthRunOf<[f64; 2]>;
+/// A run grown in space.
+pub type GrowthRun3 = GrowthRunOf<[f64; 3]>;
+
 /// Why a growth run failed.
 #[derive(Debug)]
 pub enum GrowthError {
     Sim(SimError),
+    /// Of a 3D run.
+    Sim3(crate::spatial::world::SimError),
     Aggregate(AggregateError),
     Scene(SceneError),
 }
@@ -265,6 +289,7 @@ impl fmt::Display for GrowthError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             GrowthError::Sim(e) => write!(f, "{e}"),
+            GrowthError::Sim3(e) => write!(f, "{e}"),
             GrowthError::Aggregate(e) => write!(f, "{e}"),
             GrowthError::Scene(e) => write!(f, "{e}"),
         }
@@ -278,6 +303,11 @@ impl From<SimError> for GrowthError {
         GrowthError::Sim(e)
     }
 }
+impl From<crate::spatial::world::SimError> for GrowthError {
+    fn from(e: crate::spatial::world::SimError) -> Self {
+        GrowthError::Sim3(e)
+    }
+}
 impl From<AggregateError> for GrowthError {
     fn from(e: AggregateError) -> Self {
         GrowthError::Aggregate(e)
@@ -289,18 +319,19 @@ impl From<SceneError> for GrowthError {
     }
 }
 
-/// Runs every run of `setup`, in parallel; `progress(label, record)` after
-/// each impact.
-pub fn grow_all(
+/// Runs every run of `setup` in `V`'s dimension, in parallel;
+/// `progress(label, record)` after each impact.
+pub fn grow_all<V: GrowthPoint>(
     setup: &GrowthSetup,
     progress: &(dyn Fn(&str, &ImpactRecord) + Sync),
-) -> Result<Vec<GrowthRun>, GrowthError> {
+) -> Result<Vec<GrowthRunOf<V>>, GrowthError> {
     use rayon::prelude::*;
+    setup.check_dimension(V::DIM)?;
     setup
         .scene
         .runs
         .par_iter()
-        .map(|r| grow(setup, r, progress))
+        .map(|r| V::grow(setup, r, progress))
         .collect()
 }
 

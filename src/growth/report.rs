@@ -3,9 +3,10 @@
 //! networks, and a text report.
 
 use super::{
-    grow_all, GrowthError, GrowthRun, GrowthScene, GrowthSetup, ImpactRecord, VelocityModel,
+    grow_all, GrowthError, GrowthPoint, GrowthRunOf, GrowthScene, GrowthSetup, ImpactRecord,
+    VelocityModel,
 };
-use crate::aggregate::{Aggregate, AggregateError, CONTACT_TOLERANCE};
+use crate::aggregate::{AggregateError, AggregateOf, CONTACT_TOLERANCE};
 use crate::contact::normal::overlap_ratio;
 use crate::material::ContactMaterial;
 use serde::{Deserialize, Serialize};
@@ -15,32 +16,40 @@ use std::fmt::Write;
 /// The hit-and-stick (BPCA) aggregate of the plan: no physics, each grain
 /// stuck at the JKR equilibrium overlap where its line first touches.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Reference {
+#[serde(rename = "Reference")]
+pub struct ReferenceOf<V> {
     /// Tags are impact indices.
-    pub aggregate: Aggregate,
+    pub aggregate: AggregateOf<V>,
     /// Geometric contacts (to [`CONTACT_TOLERANCE`]) as impact-index pairs.
     pub contacts: Vec<(u32, u32)>,
     /// Candidate line used by each impact (index k - 1).
     pub candidates: Vec<usize>,
+    /// As [`GrowthRunOf::porosity`] and [`GrowthRunOf::porosity_gyration`].
     pub porosity: f64,
-    pub porosity_gyration: f64,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub porosity_gyration: Option<f64>,
 }
 
-impl Reference {
-    pub fn of(setup: &GrowthSetup) -> Result<Reference, AggregateError> {
+/// The hit-and-stick reference in the plane.
+pub type Reference = ReferenceOf<[f64; 2]>;
+/// The hit-and-stick reference in space.
+pub type Reference3 = ReferenceOf<[f64; 3]>;
+
+impl<V: GrowthPoint> ReferenceOf<V> {
+    pub fn of(setup: &GrowthSetup) -> Result<ReferenceOf<V>, AggregateError> {
         let m = &setup.material;
         let delta0 = |a: f64, b: f64| {
             overlap_ratio(1.0) * ContactMaterial::like(m, a, b).critical_displacement()
         };
-        let (aggregate, hits) = setup.plan.hit_and_stick(&delta0)?;
+        let (aggregate, hits) = setup.plan.hit_and_stick::<V>(&delta0)?;
         let contacts = aggregate
             .contacts(CONTACT_TOLERANCE)
             .into_iter()
             .map(|(i, j)| (i as u32, j as u32))
             .collect();
-        Ok(Reference {
-            porosity: aggregate.porosity(),
-            porosity_gyration: aggregate.porosity_gyration(),
+        Ok(ReferenceOf {
+            porosity: V::porosity(&aggregate),
+            porosity_gyration: V::porosity_gyration(&aggregate),
             aggregate,
             contacts,
             candidates: hits.iter().map(|h| h.candidate).collect(),
@@ -50,24 +59,32 @@ impl Reference {
 
 /// Everything a growth scene produced (written as `growth.json`).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct GrowthResult {
+#[serde(rename = "GrowthResult")]
+pub struct GrowthResultOf<V> {
     pub scene: GrowthScene,
     /// Radii of the plan (cm).
     pub radii: Vec<f64>,
-    pub reference: Reference,
-    pub runs: Vec<GrowthRun>,
+    pub reference: ReferenceOf<V>,
+    pub runs: Vec<GrowthRunOf<V>>,
 }
 
-impl GrowthResult {
-    /// Builds the reference and grows every run of `setup` (in parallel);
-    /// `progress(label, record)` after each impact.
+/// The result of a 2D growth scene.
+pub type GrowthResult = GrowthResultOf<[f64; 2]>;
+/// The result of a 3D growth scene.
+pub type GrowthResult3 = GrowthResultOf<[f64; 3]>;
+
+impl<V: GrowthPoint> GrowthResultOf<V> {
+    /// Builds the reference and grows every run of `setup` (in parallel) in
+    /// `V`'s dimension, which must be the scene's; `progress(label, record)`
+    /// after each impact.
     pub fn run(
         setup: &GrowthSetup,
         progress: &(dyn Fn(&str, &ImpactRecord) + Sync),
-    ) -> Result<GrowthResult, GrowthError> {
-        let reference = Reference::of(setup)?;
+    ) -> Result<GrowthResultOf<V>, GrowthError> {
+        setup.check_dimension(V::DIM)?;
+        let reference = ReferenceOf::of(setup)?;
         let runs = grow_all(setup, progress)?;
-        Ok(GrowthResult {
+        Ok(GrowthResultOf {
             scene: setup.scene.clone(),
             radii: setup.plan.radii.clone(),
             reference,
@@ -76,7 +93,7 @@ impl GrowthResult {
     }
 
     /// Reads a `growth.json`.
-    pub fn load(path: &std::path::Path) -> Result<GrowthResult, String> {
+    pub fn load(path: &std::path::Path) -> Result<GrowthResultOf<V>, String> {
         let text = std::fs::read_to_string(path)
             .map_err(|e| format!("cannot read {}: {e}", path.display()))?;
         serde_json::from_str(&text).map_err(|e| format!("{}: {e}", path.display()))
@@ -119,7 +136,7 @@ impl NetworkComparison {
 
 /// The hit-and-stick network of a run on its own aggregate: every grain that
 /// stuck bonded to the grain it first touched, (smaller, larger) impact index.
-pub fn stick_tree(run: &GrowthRun) -> Vec<(u32, u32)> {
+pub fn stick_tree<V>(run: &GrowthRunOf<V>) -> Vec<(u32, u32)> {
     let mut v: Vec<(u32, u32)> = run
         .impacts
         .iter()
@@ -128,6 +145,15 @@ pub fn stick_tree(run: &GrowthRun) -> Vec<(u32, u32)> {
         .collect();
     v.sort_unstable();
     v
+}
+
+/// How many impacts of `run`, from the first on, stuck to the grain the
+/// hit-and-stick reference put them on (the same (partner, impact) contact).
+pub fn agreeing_impacts<V>(run: &GrowthRunOf<V>, reference: &ReferenceOf<V>) -> usize {
+    run.impacts
+        .iter()
+        .take_while(|i| reference.contacts.contains(&(i.partner, i.impact)))
+        .count()
 }
 
 /// Impacts of grains with radius in [lo, hi) (the last bin includes hi).
@@ -223,8 +249,25 @@ pub fn strongest(impacts: &[ImpactRecord], n: usize) -> Vec<&ImpactRecord> {
     v
 }
 
+/// "porosity p % (hull), g % (gyration)" in 2D, "porosity p % (filling
+/// factor f)" in 3D.
+fn porosities(porosity: f64, gyration: Option<f64>) -> String {
+    match gyration {
+        Some(g) => format!(
+            "porosity {:.1} % (hull), {:.1} % (gyration)",
+            100.0 * porosity,
+            100.0 * g
+        ),
+        None => format!(
+            "porosity {:.1} % (filling factor {:.3})",
+            100.0 * porosity,
+            1.0 - porosity
+        ),
+    }
+}
+
 /// A plain-text report of a growth result.
-pub fn text(result: &GrowthResult) -> String {
+pub fn text<V>(result: &GrowthResultOf<V>) -> String {
     let mut s = String::new();
     let sc = &result.scene;
     let d = &sc.distribution;
@@ -245,9 +288,8 @@ pub fn text(result: &GrowthResult) -> String {
     );
     let _ = writeln!(
         s,
-        "hit and stick (BPCA): porosity {:.1} % (hull), {:.1} % (gyration), {} contacts",
-        100.0 * r.porosity,
-        100.0 * r.porosity_gyration,
+        "hit and stick (BPCA): {}, {} contacts",
+        porosities(r.porosity, r.porosity_gyration),
         r.contacts.len()
     );
     for run in &result.runs {
@@ -275,10 +317,9 @@ pub fn text(result: &GrowthResult) -> String {
         let restructured = run.impacts.iter().filter(|i| i.restructured).count();
         let _ = writeln!(
             s,
-            "  porosity {:.1} % (hull), {:.1} % (gyration); {} grains, {} contacts; {} bounced, {} lost in all; {} impacts restructured",
-            100.0 * run.porosity,
-            100.0 * run.porosity_gyration,
-            run.aggregate.len(),
+            "  {}; {} grains, {} contacts; {} bounced, {} lost in all; {} impacts restructured",
+            porosities(run.porosity, run.porosity_gyration),
+            run.aggregate.grains.len(),
             run.contacts.len(),
             bounced,
             run.lost.len(),
@@ -313,7 +354,8 @@ pub fn text(result: &GrowthResult) -> String {
             "broken",
             "site< r/other"
         );
-        for b in by_size(&run.impacts, d.a_min, d.a_max, 5) {
+        let bins = if d.a_min < d.a_max { 5 } else { 1 };
+        for b in by_size(&run.impacts, d.a_min, d.a_max, bins) {
             let _ = writeln!(
                 s,
                 "  {:>6.3} - {:>6.3} {:>7} {:>7} {:>6} {:>10.1} {:>10.3} {:>9.2}% {:>6} {:>6} {:>6.1}/{:<6.1}",

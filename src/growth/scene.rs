@@ -19,7 +19,9 @@
 //! `cooling` ([`Cooling`]), `time_step` ([`TimeStepControl`]), `start_gap`
 //! (the gap at which a grain starts, in delta_c of the pair it will touch,
 //! default 0.1), `output` (folder for `growth.json`) and `dimension` (2, the
-//! default; 3 is refused for now: "3D growth: not yet").
+//! default, the paper's plane; or 3: spheres in space, see
+//! `scenes/growth/bpca3d.ron`). Nothing else of a growth scene depends on
+//! the dimension (it has no positions or vectors).
 
 use super::plan::ImpactPlan;
 use super::turbulence::VelocityModel;
@@ -37,7 +39,7 @@ use std::path::{Path, PathBuf};
 #[serde(deny_unknown_fields)]
 pub struct GrowthScene {
     /// 2 (default: the paper's plane) or 3, as in scene files
-    /// ([`crate::scene::dimension`]); 3D growth is not there yet.
+    /// ([`crate::scene::dimension`]).
     #[serde(
         default = "crate::scene::two",
         skip_serializing_if = "crate::scene::is_two"
@@ -177,12 +179,7 @@ impl GrowthScene {
                 ))
             }
         };
-        if crate::scene::dimension(self.dimension, file)? == 3 {
-            return Err(err(
-                "dimension",
-                "3D growth: not yet (`coag grow` grows 2D aggregates; `coag run`, `check` and `sweep` take 3D scenes)".into(),
-            ));
-        }
+        crate::scene::dimension(self.dimension, file)?;
         let material = Material::by_name(&self.material).ok_or_else(|| {
             err(
                 "material",
@@ -284,6 +281,27 @@ impl GrowthSetup {
         GrowthScene::load(path)?.resolve(Some(path))
     }
 
+    /// The scene's dimension (2 or 3; checked by [`GrowthScene::resolve`]).
+    pub fn dimension(&self) -> usize {
+        self.scene.dimension as usize
+    }
+
+    /// An error naming `dimension` unless the scene's is `dim`.
+    pub fn check_dimension(&self, dim: usize) -> Result<(), SceneError> {
+        if self.dimension() == dim {
+            return Ok(());
+        }
+        Err(SceneError {
+            file: None,
+            position: None,
+            field: Some("dimension".into()),
+            reason: format!(
+                "a {}D growth scene cannot grow a {dim}D aggregate",
+                self.dimension()
+            ),
+        })
+    }
+
     /// The output folder, if any.
     pub fn output(&self) -> Option<PathBuf> {
         self.scene.output.as_ref().map(PathBuf::from)
@@ -339,7 +357,6 @@ mod tests {
             ("v_max: 5e4", "v_max: -5e4", "runs[1].velocity.Draine.v_max"),
             ("label: \"turb\"", "label: \"low\"", "runs[1].label"),
             ("seed: 1,", "seed: 1, dimension: 4,", "dimension"),
-            ("seed: 1,", "seed: 1, dimension: 3,", "dimension"),
         ];
         for (from, to, field) in cases {
             let text = GOOD.replace(from, to);
@@ -359,7 +376,15 @@ mod tests {
                 .reason
         };
         assert_eq!(reason("seed: 1, dimension: 4,"), "must be 2 or 3, got 4");
-        assert!(reason("seed: 1, dimension: 3,").starts_with("3D growth: not yet"));
+        let three =
+            GrowthScene::from_ron(&GOOD.replace("seed: 1,", "seed: 1, dimension: 3,"), None);
+        let three = three.unwrap().resolve(None).unwrap();
+        assert_eq!(three.dimension(), 3);
+        assert!(three.check_dimension(3).is_ok());
+        let e = three.check_dimension(2).unwrap_err();
+        assert_eq!(e.field.as_deref(), Some("dimension"));
+        // written back: the 3 is kept
+        assert!(three.scene.to_ron().contains("dimension: 3"));
         // the default is not written back, so 2D scenes keep their text
         let explicit =
             GrowthScene::from_ron(&GOOD.replace("seed: 1,", "seed: 1, dimension: 2,"), None);

@@ -2,19 +2,24 @@
 //! the growing aggregate, the impact run until it is over, the aggregate
 //! kept and cooled (the steps of [`crate::growth`]). What depends on the
 //! simulation type, compiled once per dimension like src/experiment.rs
-//! (`crate::planar::growth`); the plan, the records, the velocities and the
-//! report are written once in src/growth.
+//! (`crate::planar::growth`, `crate::spatial::growth`); the plan, the
+//! records, the velocities and the report are written once in src/growth,
+//! what they need of the dimension in [`crate::growth::space`].
 
-use super::outcome::max_nonrigid_displacement;
+use super::face;
+use super::outcome::{centred_pairs, max_nonrigid_displacement};
 use super::plugin::GrainId;
 use super::rapier::prelude::Vector;
 use super::run::Frame;
 use super::world::{GrainInit, GrainState, SimError, Simulation};
-use crate::aggregate::{distance, touching, Aggregate, AggregateError, Grain};
+use crate::aggregate::space::{along, dot, sub};
+use crate::aggregate::{distance, touching, AggregateError, AggregateOf, GrainOf};
 use crate::contact::normal::overlap_ratio;
 use crate::critical_energy::{Convention, CriticalEnergies};
+use crate::growth::space::RigidPart;
 use crate::growth::{
-    count_in, difference, Body, Cooling, GrowthError, GrowthRun, GrowthSetup, ImpactRecord, RunSpec,
+    count_in, difference, Body, Cooling, GrowthError, GrowthPoint, GrowthRunOf, GrowthSetup,
+    ImpactRecord, RunSpec,
 };
 use crate::material::ContactMaterial;
 use crate::outcome_common::{Finish, Settle, VISIBLE_DISPLACEMENT};
@@ -22,12 +27,16 @@ use crate::run::fragments;
 use std::collections::HashSet;
 use std::time::Instant;
 
+/// A position of this dimension.
+type P = face::Coords;
+
 /// Grows the aggregate of one run.
 pub fn grow(
     setup: &GrowthSetup,
     run: &RunSpec,
     progress: &(dyn Fn(&str, &ImpactRecord) + Sync),
-) -> Result<GrowthRun, GrowthError> {
+) -> Result<GrowthRunOf<P>, GrowthError> {
+    setup.check_dimension(face::DIM)?;
     let clock = Instant::now();
     let scene = &setup.scene;
     let plan = &setup.plan;
@@ -37,9 +46,9 @@ pub fn grow(
     let first = GrainInit {
         material: 0,
         radius: plan.radii[0],
-        position: [0.0, 0.0],
-        velocity: [0.0, 0.0],
-        spin: 0.0,
+        position: P::default(),
+        velocity: P::default(),
+        spin: Default::default(),
         tag: 0,
     };
     let mut sim = Simulation::new(
@@ -54,8 +63,8 @@ pub fn grow(
     let mut impact_of: Vec<u32> = vec![0];
     let mut impacts = Vec::with_capacity(plan.len().saturating_sub(1));
     let mut lost_all = Vec::new();
-    // angle the aggregate has turned since it was grain 0 alone (rad)
-    let mut orientation = 0.0;
+    // the turn of the aggregate since it was grain 0 alone
+    let mut orientation = P::UNTURNED;
     for k in 1..plan.len() {
         let target = aggregate_of(&sim, &members, &impact_of);
         // lines are accepted as hit-and-stick accepts them (touching at the
@@ -63,7 +72,7 @@ pub fn grow(
         let delta0 = |a: f64, b: f64| {
             overlap_ratio(1.0) * ContactMaterial::like(material, a, b).critical_displacement()
         };
-        let hit = plan.hit(k, &target.grains, orientation, &delta0)?;
+        let hit = plan.hit(k, &target.grains, &orientation, &delta0)?;
         let stuck_at = hit.position;
         let radius = plan.radii[k];
         let (touch_at, partner) = hit
@@ -80,28 +89,28 @@ pub fn grow(
         let energy = 0.5 * mu * speed * speed;
         let crit = CriticalEnergies::new(&contact, scene.physics.xi_crit, Convention::Equations)
             .map_err(|e| AggregateError::new(e.name.clone(), e.reason.clone()))?;
-        let site: Vec<&Grain> = target
+        let site: Vec<&GrainOf<P>> = target
             .grains
             .iter()
             .filter(|g| distance(g.position, touch_at) < 3.0 * radius)
             .collect();
         let site_smaller = site.iter().filter(|g| g.radius < radius).count();
-        let porosity_before = target.porosity();
+        let porosity_before = P::porosity(&target);
         let mut stuck_there = target.clone();
-        stuck_there.grains.push(Grain {
+        stuck_there.grains.push(GrainOf {
             position: stuck_at,
             radius,
             tag: k as u32,
         });
-        let porosity_hit_and_stick = stuck_there.porosity();
+        let porosity_hit_and_stick = P::porosity(&stuck_there);
 
         let id = sim.add_grain(
             &GrainInit {
                 material: 0,
                 radius,
-                position: [touch_at[0] - gap * u[0], touch_at[1] - gap * u[1]],
-                velocity: [speed * u[0], speed * u[1]],
-                spin: 0.0,
+                position: along(touch_at, -gap, u),
+                velocity: u.map(|c| speed * c),
+                spin: Default::default(),
                 tag: k as u32,
             },
             control,
@@ -170,7 +179,7 @@ pub fn grow(
             .filter(|g| present.contains(g))
             .collect();
         members.sort_unstable();
-        let porosity_after = aggregate_of(&sim, &members, &impact_of).porosity();
+        let porosity_after = P::porosity(&aggregate_of(&sim, &members, &impact_of));
 
         let (cooling_steps, cooling_energy) = cool(&mut sim, &members, &scene.cooling)?;
         // the turn of the new aggregate against hit-and-stick placement
@@ -180,9 +189,11 @@ pub fn grow(
         if stuck {
             fitted.push(id);
         }
-        let turned = rigid_rotation(&placed, &frame_of(&sim, &fitted), &fitted);
-        let impact_orientation = orientation;
-        orientation += turned;
+        let turned = rigid_turn(&placed, &frame_of(&sim, &fitted), &fitted);
+        let (impact_orientation, orientation_vector) = P::record_turn(&orientation);
+        orientation = P::compose(&turned, &orientation);
+        let (turned, turned_vector) = P::record_turn(&turned);
+        let (phi, polar, fraction) = P::record_aim(&hit.aim);
         let record = ImpactRecord {
             impact: k as u32,
             radius,
@@ -192,10 +203,13 @@ pub fn grow(
             e_break: crit.E_break,
             aggregate_grains: target.len(),
             candidate: hit.candidate,
-            phi: hit.aim.phi,
-            fraction: hit.aim.fraction,
+            phi,
+            polar,
+            fraction,
             orientation: impact_orientation,
+            orientation_vector,
             turned,
+            turned_vector,
             partner: partner.tag,
             partner_radius: partner.radius,
             site_grains: site.len(),
@@ -232,12 +246,12 @@ pub fn grow(
         })
         .collect();
     contacts.sort_unstable();
-    Ok(GrowthRun {
+    Ok(GrowthRunOf {
         label: run.label.clone(),
         velocity: run.velocity,
         impacts,
-        porosity: aggregate.porosity(),
-        porosity_gyration: aggregate.porosity_gyration(),
+        porosity: P::porosity(&aggregate),
+        porosity_gyration: P::porosity_gyration(&aggregate),
         aggregate,
         contacts,
         lost: lost_all,
@@ -253,13 +267,13 @@ fn bonded_pairs(sim: &Simulation) -> impl Iterator<Item = (GrainId, GrainId)> + 
 }
 
 /// The grains `ids` as an aggregate (cgs), tags = impact indices.
-fn aggregate_of(sim: &Simulation, ids: &[GrainId], impact_of: &[u32]) -> Aggregate {
-    Aggregate {
+fn aggregate_of(sim: &Simulation, ids: &[GrainId], impact_of: &[u32]) -> AggregateOf<P> {
+    AggregateOf {
         grains: ids
             .iter()
             .map(|&g| {
                 let s = sim.grain_state(g);
-                Grain {
+                GrainOf {
                     position: s.position,
                     radius: s.radius,
                     tag: impact_of[g as usize],
@@ -273,10 +287,10 @@ fn aggregate_of(sim: &Simulation, ids: &[GrainId], impact_of: &[u32]) -> Aggrega
 /// others are never read).
 fn frame_of(sim: &Simulation, ids: &[GrainId]) -> Frame {
     let blank = GrainState {
-        position: [f64::NAN; 2],
-        velocity: [0.0; 2],
-        angle: 0.0,
-        spin: 0.0,
+        position: P::default().map(|_| f64::NAN),
+        velocity: P::default(),
+        angle: Default::default(),
+        spin: Default::default(),
         radius: 1.0,
         mass: 1.0,
         tag: u32::MAX,
@@ -294,32 +308,13 @@ fn frame_of(sim: &Simulation, ids: &[GrainId]) -> Frame {
     }
 }
 
-/// The rotation angle (rad) of the best rigid fit (mass weighted, 2D
-/// Procrustes) of `grains` from frame `a` to frame `b`; 0 for fewer than two.
-fn rigid_rotation(a: &Frame, b: &Frame, grains: &[GrainId]) -> f64 {
+/// The turn of the best rigid fit (mass weighted: 2D Procrustes, 3D
+/// Kabsch) of `grains` from frame `a` to frame `b`; none for fewer than two.
+fn rigid_turn(a: &Frame, b: &Frame, grains: &[GrainId]) -> <P as GrowthPoint>::Orientation {
     if grains.len() < 2 {
-        return 0.0;
+        return P::UNTURNED;
     }
-    let centre = |f: &Frame| {
-        let (mut c, mut m) = ([0.0; 2], 0.0);
-        for &g in grains {
-            let s = &f.grains[g as usize];
-            c[0] += s.mass * s.position[0];
-            c[1] += s.mass * s.position[1];
-            m += s.mass;
-        }
-        [c[0] / m, c[1] / m]
-    };
-    let (ca, cb) = (centre(a), centre(b));
-    let (mut sin, mut cos) = (0.0, 0.0);
-    for &g in grains {
-        let (p, q) = (&a.grains[g as usize], &b.grains[g as usize]);
-        let u = [p.position[0] - ca[0], p.position[1] - ca[1]];
-        let v = [q.position[0] - cb[0], q.position[1] - cb[1]];
-        sin += p.mass * (u[0] * v[1] - u[1] * v[0]);
-        cos += p.mass * (u[0] * v[0] + u[1] * v[1]);
-    }
-    sin.atan2(cos)
+    P::fit_turn(&centred_pairs(a, b, grains))
 }
 
 /// Steps until the impact is over (module doc, step 3); returns why, the
@@ -388,32 +383,25 @@ fn separating(sim: &Simulation, present: &[GrainId]) -> bool {
     }
     let state = |g: GrainId| sim.grain_state(g);
     let com = |f: &[GrainId]| {
-        let (mut x, mut v, mut m) = ([0.0; 2], [0.0; 2], 0.0);
-        for &g in f {
+        let parts = f.iter().map(|&g| {
             let s = state(g);
-            for k in 0..2 {
-                x[k] += s.mass * s.position[k];
-                v[k] += s.mass * s.velocity[k];
-            }
-            m += s.mass;
-        }
-        ([x[0] / m, x[1] / m], [v[0] / m, v[1] / m])
+            (s.mass, s.position, s.velocity)
+        });
+        mass_centre_motion(parts)
     };
     let main = &frags[0];
     let (xm, vm) = com(main);
     let main_states: Vec<GrainState> = main.iter().map(|&g| state(g)).collect();
     frags[1..].iter().all(|f| {
         let (x, v) = com(f);
-        let (dx, dv) = ([x[0] - xm[0], x[1] - xm[1]], [v[0] - vm[0], v[1] - vm[1]]);
-        if dx[0] * dv[0] + dx[1] * dv[1] <= 0.0 {
+        if dot(sub(x, xm), sub(v, vm)) <= 0.0 {
             return false;
         }
         f.iter().all(|&g| {
             let s = state(g);
-            main_states.iter().all(|m| {
-                let d = (s.position[0] - m.position[0]).hypot(s.position[1] - m.position[1]);
-                d >= 1.05 * (s.radius + m.radius)
-            })
+            main_states
+                .iter()
+                .all(|m| distance(s.position, m.position) >= 1.05 * (s.radius + m.radius))
         })
     })
 }
@@ -460,7 +448,7 @@ fn cool(
         let body = sim.adhesion.grains()[g as usize].body;
         let b = &mut sim.world.bodies[body];
         b.set_linvel(Vector::ZERO, false);
-        b.set_angvel(0.0, false);
+        b.set_angvel(face::spin(Default::default()), false);
     }
     let (k1, u1) = energy(sim);
     let dissipated = sim.adhesion.dissipated().total() - dissipated0;
@@ -473,51 +461,55 @@ fn quench(sim: &mut Simulation, members: &[GrainId]) {
         let body = sim.adhesion.grains()[g as usize].body;
         let f = sim.adhesion.force(g);
         let b = &mut sim.world.bodies[body];
-        let v = b.linvel();
-        if f[0] * v.x + f[1] * v.y < 0.0 {
+        if face::force(&f).dot(b.linvel()) < 0.0 {
             b.set_linvel(Vector::ZERO, false);
         }
-        if f[2] * b.angvel() < 0.0 {
-            b.set_angvel(0.0, false);
+        if face::spin_dot(b.angvel(), face::torque(&f)) < 0.0 {
+            b.set_angvel(face::spin(Default::default()), false);
         }
     }
 }
 
-/// Subtracts the centre-of-mass velocity and the rigid rotation (angular
-/// momentum about the centre of mass over the moment of inertia) of `members`.
-fn remove_rigid_motion(sim: &mut Simulation, members: &[GrainId]) {
-    let (mut m, mut x, mut p) = (0.0, [0.0; 2], [0.0; 2]);
-    for &g in members {
+/// The mass centre and its velocity of (mass, position, velocity) triples.
+fn mass_centre_motion(parts: impl Iterator<Item = (f64, P, P)>) -> (P, P) {
+    let (mut m, mut x, mut p) = (0.0, P::default(), P::default());
+    for (mass, t, v) in parts {
+        m += mass;
+        for k in 0..face::DIM {
+            x[k] += mass * t[k];
+            p[k] += mass * v[k];
+        }
+    }
+    (x.map(|c| c / m), p.map(|c| c / m))
+}
+
+/// Subtracts the centre-of-mass velocity and the rigid rotation of
+/// `members`: the spin w = I^-1 L of their angular momentum L about their
+/// mass centre and their inertia I about it ([`GrowthPoint::rigid_spin`]:
+/// 2D the polar moment, 3D the tensor). A rigid motion is removed whole.
+pub fn remove_rigid_motion(sim: &mut Simulation, members: &[GrainId]) {
+    let motion = |g: GrainId| {
         let gr = &sim.adhesion.grains()[g as usize];
         let b = &sim.world.bodies[gr.body];
-        let (t, v) = (b.translation(), b.linvel());
-        m += gr.mass;
-        x[0] += gr.mass * t.x;
-        x[1] += gr.mass * t.y;
-        p[0] += gr.mass * v.x;
-        p[1] += gr.mass * v.y;
-    }
-    let (xc, vc) = ([x[0] / m, x[1] / m], [p[0] / m, p[1] / m]);
-    let (mut l, mut inertia) = (0.0, 0.0);
-    for &g in members {
-        let gr = &sim.adhesion.grains()[g as usize];
-        let b = &sim.world.bodies[gr.body];
-        let (t, v) = (b.translation(), b.linvel());
-        let (rx, ry) = (t.x - xc[0], t.y - xc[1]);
-        l += gr.mass * (rx * (v.y - vc[1]) - ry * (v.x - vc[0])) + gr.inertia * b.angvel();
-        inertia += gr.mass * (rx * rx + ry * ry) + gr.inertia;
-    }
-    let w = if inertia > 0.0 { l / inertia } else { 0.0 };
-    for &g in members {
+        let (t, v) = (face::coords(b.translation()), face::coords(b.linvel()));
+        (gr.mass, gr.inertia, t, v, face::spin_coords(b.angvel()))
+    };
+    let (xc, vc) = mass_centre_motion(members.iter().map(|&g| {
+        let (m, _, t, v, _) = motion(g);
+        (m, t, v)
+    }));
+    let parts: Vec<RigidPart<P>> = members
+        .iter()
+        .map(|&g| {
+            let (m, i, t, v, w) = motion(g);
+            (m, i, sub(t, xc), sub(v, vc), w)
+        })
+        .collect();
+    let w = P::rigid_spin(&parts);
+    for (&g, &(_, _, r, dv, spin)) in members.iter().zip(&parts) {
         let body = sim.adhesion.grains()[g as usize].body;
         let b = &mut sim.world.bodies[body];
-        let (t, v) = (b.translation(), b.linvel());
-        let (rx, ry) = (t.x - xc[0], t.y - xc[1]);
-        b.set_linvel(
-            Vector::new(v.x - vc[0] + w * ry, v.y - vc[1] - w * rx),
-            false,
-        );
-        let spin = b.angvel();
-        b.set_angvel(spin - w, false);
+        b.set_linvel(face::vector(sub(dv, P::spin_velocity(w, r))), false);
+        b.set_angvel(face::spin(spin) - face::spin(w), false);
     }
 }
