@@ -325,3 +325,11 @@ fn the_dimension_of_the_driver_is_the_scenes() {
     assert!(e.to_string().contains("dimension"), "{e}");
     assert!(coag::growth::grow(&s, &s.scene.runs[0], &quiet).is_err());
 }
+
+#[test]
+fn the_bpca3d_scene_loads() {
+    let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/growth/bpca3d.ron");
+    let s = GrowthSetup::load(&p).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(s.dimension(), 3);
+    assert_eq!(s.scene.runs.len(), 2);
+}

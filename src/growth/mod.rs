@@ -63,6 +63,17 @@
 //! aggregate with its bonded contacts, both 2D porosities
 //! ([`crate::aggregate::stats`]).
 //!
+//! # In 3D
+//! A scene with `dimension: 3` grows spheres in space
+//! ([`crate::spatial::growth`], [`GrowthRun3`]), the same steps with what
+//! depends on the dimension in [`space`]: lines uniform in direction and
+//! offset over the disk ([`crate::aggregate::Point::random_line`]) in the
+//! aggregate's frame, its orientation a rotation (recorded as rotation
+//! vectors), the rigid spin removed before cooling from the 3x3 inertia
+//! tensor, and the porosity 1 - phi of the filling factor
+//! ([`crate::aggregate::Aggregate3::filling_factor`]). The twisting spring
+//! of Wada et al. (2007) is on with sliding, as in every 3D simulation.
+//!
 //! # Determinism
 //! The plan is drawn from ChaCha8 streams of the seed; the simulation is
 //! single-threaded and iterates no hash map. The same scene gives the same
