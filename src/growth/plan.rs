@@ -6,7 +6,7 @@
 //! grain in order (grain 0 is the seed of the aggregate). Aims of impact k
 //! (k >= 1): the same seed on stream k (`set_stream(k)`), per candidate
 //! line in 2D two uniforms, direction phi = 2 pi u_1 and offset fraction
-//! f = 2 u_2 - 1; in 3D the four of [`Point::random_line`] (direction
+//! f = 2 u_2 - 1; in 3D the four of [`crate::aggregate::Point::random_line`] (direction
 //! uniform on the sphere, offset uniform over the unit disk normal to it).
 //! Impact k thus has the same radius and the same list of candidate lines
 //! in every run, however many candidates earlier impacts used.
