@@ -72,7 +72,8 @@
 //! vectors), the rigid spin removed before cooling from the 3x3 inertia
 //! tensor, and the porosity 1 - phi of the filling factor
 //! ([`crate::aggregate::Aggregate3::filling_factor`]). The twisting spring
-//! of Wada et al. (2007) is on with sliding, as in every 3D simulation.
+//! of Wada et al. (2007) is on with sliding unless `physics: (twisting:
+//! false)`, as in every 3D simulation (2D growth scenes refuse the field).
 //!
 //! # Results in 3D (`scenes/growth/bpca3d.ron`: 100 ice monomers, 0.1 micron)
 //! The plan's hit-and-stick aggregates of monomers are BPCA: over 8 seeds

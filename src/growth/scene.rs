@@ -179,7 +179,10 @@ impl GrowthScene {
                 ))
             }
         };
-        crate::scene::dimension(self.dimension, file)?;
+        let dim = crate::scene::dimension(self.dimension, file)?;
+        if let Some((field, reason)) = crate::scene::twisting_in_2d(dim, &self.physics) {
+            return Err(err(&field, reason));
+        }
         let material = Material::by_name(&self.material).ok_or_else(|| {
             err(
                 "material",
@@ -357,6 +360,11 @@ mod tests {
             ("v_max: 5e4", "v_max: -5e4", "runs[1].velocity.Draine.v_max"),
             ("label: \"turb\"", "label: \"low\"", "runs[1].label"),
             ("seed: 1,", "seed: 1, dimension: 4,", "dimension"),
+            (
+                "seed: 1,",
+                "seed: 1, physics: (twisting: Some(true)),",
+                "physics.twisting",
+            ),
         ];
         for (from, to, field) in cases {
             let text = GOOD.replace(from, to);

@@ -343,17 +343,25 @@ pub fn check_dimension(scene: &Scene, file: Option<&Path>) -> Result<usize, Scen
         }
     }
     coords("run.gravity".into(), &scene.run.gravity)?;
-    let p = &scene.physics;
-    if dim == 2 && (p.twisting.is_some() || p.twisting_slip.is_some()) {
-        let name = if p.twisting.is_some() {
-            "twisting"
-        } else {
-            "twisting_slip"
-        };
-        return Err(err(
-            format!("physics.{name}"),
-            "twisting is 3D only: a 2D contact has no twist (set `dimension: 3`)".into(),
-        ));
+    if let Some((field, reason)) = twisting_in_2d(dim, &scene.physics) {
+        return Err(err(field, reason));
     }
     Ok(dim)
+}
+
+/// The field and reason refusing `twisting` or `twisting_slip` set in a 2D
+/// scene (scene or growth scene), if so.
+pub fn twisting_in_2d(dim: usize, p: &crate::contact::ModelOptions) -> Option<(String, String)> {
+    if dim != 2 {
+        return None;
+    }
+    let name = match (p.twisting, p.twisting_slip) {
+        (Some(_), _) => "twisting",
+        (None, Some(_)) => "twisting_slip",
+        (None, None) => return None,
+    };
+    Some((
+        format!("physics.{name}"),
+        "twisting is 3D only: a 2D contact has no twist (set `dimension: 3`)".into(),
+    ))
 }

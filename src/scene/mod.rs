@@ -94,7 +94,7 @@ mod coords;
 mod prepare;
 pub(crate) mod surroundings;
 pub use crate::planar::scene::{sim_error, BodyInfo, ImpactInfo, Prepared, Resolved};
-pub use coords::{check_dimension, dimension, generator, Coords, Turn};
+pub use coords::{check_dimension, dimension, generator, twisting_in_2d, Coords, Turn};
 pub(crate) use prepare::Preparation;
 pub use surroundings::{ObstacleShape, ObstacleSpec, WallSpec};
 
