@@ -63,6 +63,43 @@
 //! aggregate with its bonded contacts, both 2D porosities
 //! ([`crate::aggregate::stats`]).
 //!
+//! # In 3D
+//! A scene with `dimension: 3` grows spheres in space
+//! ([`crate::spatial::growth`], [`GrowthRun3`]), the same steps with what
+//! depends on the dimension in [`space`]: lines uniform in direction and
+//! offset over the disk ([`crate::aggregate::Point::random_line`]) in the
+//! aggregate's frame, its orientation a rotation (recorded as rotation
+//! vectors), the rigid spin removed before cooling from the 3x3 inertia
+//! tensor, and the porosity 1 - phi of the filling factor
+//! ([`crate::aggregate::Aggregate3::filling_factor`]). The twisting spring
+//! of Wada et al. (2007) is on with sliding unless `physics: (twisting:
+//! false)`, as in every 3D simulation (2D growth scenes refuse the field).
+//!
+//! # Results in 3D (`scenes/growth/bpca3d.ron`: 100 ice monomers, 0.1 micron)
+//! The plan's hit-and-stick aggregates of monomers are BPCA: over 8 seeds
+//! their filling factor is that of the BPCA generator
+//! ([`crate::aggregate::Aggregate3::bpca`], its own lines) to 2 - 4 % at
+//! every N from 16 to 4096 (0.187, 0.150, 0.138, 0.137 at N = 16, 128,
+//! 1024, 4096; generator 0.214, 0.156, 0.140, 0.137), fractal dimension
+//! 2.91 (generator 2.88; Kozasa et al. 1992: 3) over N = 64 - 4096
+//! (`examples/growth3d_bpca.rs`).
+//!
+//! | seed | run | filling factor | contacts | restructured impacts |
+//! |---|---|---|---|---|
+//! | 1 | hit and stick (plan BPCA, at delta0) | 0.153 | 99 | - |
+//! | 1 | low velocity, 10 cm/s (E = 1.9e-4 E_roll) | 0.142 | 101 | 0 |
+//! | 1 | 20 m/s (E = 3.8 - 7.6 E_roll) | 0.159 | 183 | 32 of 99 |
+//!
+//! At 10 cm/s, as in 2D, no contact broke and every grain stayed on the
+//! grain it first touched; two grains rolled into a second one; the snap-in
+//! of each new contact dissipates about 2e-9 erg by rolling (1e4 times the
+//! impact energy, below F_c delta_c), whose small displacements make later
+//! lines hit other grains than in the BPCA of the same sequence (55 of its
+//! 99 contacts differ at the end). At 20 m/s no contact broke either; the
+//! projectiles rolled into 84 further contacts, and 5 contacts formed
+//! between old grains. One seed only: the differences of the filling
+//! factors above are not shown to exceed the scatter between aggregates.
+//!
 //! # Determinism
 //! The plan is drawn from ChaCha8 streams of the seed; the simulation is
 //! single-threaded and iterates no hash map. The same scene gives the same
@@ -136,16 +173,19 @@
 pub mod plan;
 pub mod report;
 pub mod scene;
+pub mod space;
 pub mod turbulence;
 
-pub use plan::{Aim, Hit, ImpactPlan};
+pub use plan::{Aim, Aim3, Hit, ImpactPlan};
 pub use scene::{Cooling, Distribution, GrowthScene, GrowthSetup, RunSpec};
+pub use space::GrowthPoint;
 pub use turbulence::{Body, PairForm, Turbulence, VelocityModel};
 
-/// Grows the aggregate of one run (2D; [`crate::planar::growth`]).
+/// Grows the aggregate of one run (2D; [`crate::planar::growth`]; 3D:
+/// [`crate::spatial::growth::grow`]).
 pub use crate::planar::growth::grow;
 
-use crate::aggregate::{Aggregate, AggregateError};
+use crate::aggregate::{AggregateError, AggregateOf};
 use crate::energy::Dissipated;
 use crate::outcome_common::Finish;
 use crate::plugin::GrainId;
@@ -171,17 +211,26 @@ pub struct ImpactRecord {
     pub e_break: f64,
     /// Grains in the aggregate before the impact.
     pub aggregate_grains: usize,
-    /// Candidate line used, its direction angle (in the aggregate's frame)
-    /// and offset fraction.
+    /// Candidate line used, its direction angle (in the aggregate's frame;
+    /// 3D: the azimuth in (-pi, pi], with the polar angle from +z in
+    /// [0, pi]) and offset fraction (2D signed, 3D |b| / (B + r) in [0, 1)).
     pub candidate: usize,
     pub phi: f64,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub polar: Option<f64>,
     pub fraction: f64,
     /// Orientation of the aggregate's frame at the impact, and the angle by
     /// which the impact (and cooling) turned it (rad, best rigid fit of the
     /// grains to their positions before, the new one stuck where it first
-    /// touched).
+    /// touched). 3D: the rotation angles in [0, pi], with the rotation
+    /// vectors (axis times angle, world frame); the orientation after the
+    /// impact is the turn composed on the left of the one before.
     pub orientation: f64,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub orientation_vector: Option<[f64; 3]>,
     pub turned: f64,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub turned_vector: Option<[f64; 3]>,
     /// Impact index of the grain touched first (the hit-and-stick partner
     /// on this aggregate), and its radius.
     pub partner: u32,
@@ -211,9 +260,10 @@ pub struct ImpactRecord {
     /// Broken contacts, internal new contacts, or a displacement above
     /// [`VISIBLE_DISPLACEMENT`](crate::outcome::VISIBLE_DISPLACEMENT).
     pub restructured: bool,
-    /// Hull porosity before, with the grain stuck where it first touched at
-    /// the JKR equilibrium overlap (hit and stick, the rest of the aggregate
-    /// as it was), and after (once the impact is over, before cooling).
+    /// Porosity (2D hull, 3D 1 - filling factor: [`GrowthPoint::porosity`])
+    /// before, with the grain stuck where it first touched at the JKR
+    /// equilibrium overlap (hit and stick, the rest of the aggregate as it
+    /// was), and after (once the impact is over, before cooling).
     pub porosity_before: f64,
     pub porosity_hit_and_stick: f64,
     pub porosity_after: f64,
@@ -231,21 +281,25 @@ pub struct ImpactRecord {
     pub cooling_energy: f64,
 }
 
-/// A grown aggregate and how it grew.
+/// A grown aggregate and how it grew, in the plane (`[f64; 2]`) or in space.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct GrowthRun {
+#[serde(rename = "GrowthRun")]
+pub struct GrowthRunOf<V> {
     pub label: String,
     pub velocity: VelocityModel,
     pub impacts: Vec<ImpactRecord>,
     /// The final aggregate; each grain's tag is its impact index.
-    pub aggregate: Aggregate,
+    pub aggregate: AggregateOf<V>,
     /// Bonded contacts as (impact index, impact index), smaller first, sorted.
     pub contacts: Vec<(u32, u32)>,
     /// Impact indices of all lost grains, in order of loss.
     pub lost: Vec<u32>,
-    /// Hull porosity 1 - A_disks / A_hull and gyration porosity of the final aggregate.
+    /// Porosity of the final aggregate ([`GrowthPoint::porosity`]: 2D hull
+    /// porosity 1 - A_disks / A_hull, 3D 1 - filling factor), and the 2D
+    /// gyration porosity (none in 3D).
     pub porosity: f64,
-    pub porosity_gyration: f64,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub porosity_gyration: Option<f64>,
     /// Simulated time and steps, impacts and cooling included.
     pub simulated_time: f64,
     pub steps: u64,
@@ -253,10 +307,17 @@ pub struct GrowthRun {
     pub wall_seconds: f64,
 }
 
+/// A run grown in the plane.
+pub type GrowthRun = GrowthRunOf<[f64; 2]>;
+/// A run grown in space.
+pub type GrowthRun3 = GrowthRunOf<[f64; 3]>;
+
 /// Why a growth run failed.
 #[derive(Debug)]
 pub enum GrowthError {
     Sim(SimError),
+    /// Of a 3D run.
+    Sim3(crate::spatial::world::SimError),
     Aggregate(AggregateError),
     Scene(SceneError),
 }
@@ -265,6 +326,7 @@ impl fmt::Display for GrowthError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             GrowthError::Sim(e) => write!(f, "{e}"),
+            GrowthError::Sim3(e) => write!(f, "{e}"),
             GrowthError::Aggregate(e) => write!(f, "{e}"),
             GrowthError::Scene(e) => write!(f, "{e}"),
         }
@@ -278,6 +340,11 @@ impl From<SimError> for GrowthError {
         GrowthError::Sim(e)
     }
 }
+impl From<crate::spatial::world::SimError> for GrowthError {
+    fn from(e: crate::spatial::world::SimError) -> Self {
+        GrowthError::Sim3(e)
+    }
+}
 impl From<AggregateError> for GrowthError {
     fn from(e: AggregateError) -> Self {
         GrowthError::Aggregate(e)
@@ -289,18 +356,19 @@ impl From<SceneError> for GrowthError {
     }
 }
 
-/// Runs every run of `setup`, in parallel; `progress(label, record)` after
-/// each impact.
-pub fn grow_all(
+/// Runs every run of `setup` in `V`'s dimension, in parallel;
+/// `progress(label, record)` after each impact.
+pub fn grow_all<V: GrowthPoint>(
     setup: &GrowthSetup,
     progress: &(dyn Fn(&str, &ImpactRecord) + Sync),
-) -> Result<Vec<GrowthRun>, GrowthError> {
+) -> Result<Vec<GrowthRunOf<V>>, GrowthError> {
     use rayon::prelude::*;
+    setup.check_dimension(V::DIM)?;
     setup
         .scene
         .runs
         .par_iter()
-        .map(|r| grow(setup, r, progress))
+        .map(|r| V::grow(setup, r, progress))
         .collect()
 }
 
