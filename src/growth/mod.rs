@@ -176,9 +176,10 @@ pub mod scene;
 pub mod space;
 pub mod turbulence;
 
-pub use plan::{Aim, Aim3, Hit, ImpactPlan};
+pub use plan::{Hit, ImpactPlan};
 pub use scene::{Cooling, Distribution, GrowthScene, GrowthSetup, RunSpec};
 pub use space::GrowthPoint;
+pub use space::{Aim, Aim3};
 pub use turbulence::{Body, PairForm, Turbulence, VelocityModel};
 
 /// Grows the aggregate of one run (2D; [`crate::planar::growth`]; 3D:

@@ -51,21 +51,6 @@ pub struct ImpactPlan {
     pub seed: u64,
 }
 
-/// One candidate line in 2D: direction angle (rad) and offset fraction in [-1, 1).
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Aim {
-    pub phi: f64,
-    pub fraction: f64,
-}
-
-/// One candidate line in 3D, in the aggregate's frame: the unit direction
-/// and the offset, normal to it, in the unit disk (times B + r_k in cm).
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Aim3 {
-    pub direction: [f64; 3],
-    pub offset: [f64; 3],
-}
-
 /// Where a line first touches the aggregate.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Hit<V: GrowthPoint> {
@@ -209,6 +194,7 @@ impl<V: GrowthPoint> Hit<V> {
 mod tests {
     use super::*;
     use crate::aggregate::{distance, touching, CONTACT_TOLERANCE};
+    use crate::growth::space::Aim;
     use std::f64::consts::TAU;
 
     type P2 = [f64; 2];

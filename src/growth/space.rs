@@ -29,16 +29,30 @@
 //! I = sum m (|r|^2 1 - r r^T) + sum I_g 1, solved by Cholesky (I is
 //! positive definite: every sphere has a moment of its own).
 
-use super::plan::{Aim, Aim3};
 use super::{GrowthError, GrowthRunOf, GrowthSetup, ImpactRecord, RunSpec};
 use crate::aggregate::space::{cross, fit_angle, Point};
 use crate::aggregate::AggregateOf;
 use glam::{DMat3, DQuat, DVec3};
 use rand::{Rng, RngExt};
 use serde::de::DeserializeOwned;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use std::f64::consts::TAU;
 use std::fmt::Debug;
+
+/// One candidate line in 2D: direction angle (rad) and offset fraction in [-1, 1).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Aim {
+    pub phi: f64,
+    pub fraction: f64,
+}
+
+/// One candidate line in 3D, in the aggregate's frame: the unit direction
+/// and the offset, normal to it, in the unit disk (times B + r_k in cm).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Aim3 {
+    pub direction: [f64; 3],
+    pub offset: [f64; 3],
+}
 
 /// The weight of the identity in the 3D fit of a turn, relative to the
 /// grains' (see `fit_turn` of `[f64; 3]`).
