@@ -361,6 +361,66 @@ impl<V: Across> Shot<'_, V> {
     }
 }
 
+/// Where an impactor (grains at `grains`, (position, radius) about its
+/// centre of mass) starts to hit the wall through `point` with unit normal
+/// `n`: coming from the unit direction `u`, its centre of mass on the line
+/// through `point` shifted by the impact parameter b across the motion
+/// ([`Across`]), `gap` of travel before its first grain touches (default
+/// [`DEFAULT_GAP_FRACTION`] of that grain's radius). `from` is how the
+/// direction was written, for the error. Errors `(field, reason)`.
+pub fn place_on_wall<V: Across>(
+    grains: &[(V, f64)],
+    (point, n): (V, V),
+    (u, from): (V, &str),
+    aim: Aim,
+    impact_parameter: ImpactParameter,
+    gap: Option<f64>,
+) -> Result<Placement<V>, (&'static str, String)> {
+    let b = match impact_parameter {
+        ImpactParameter::Fixed(b) => b,
+        ImpactParameter::Random { .. } => {
+            return Err((
+                "impact_parameter",
+                "a wall is the same all along: give a Fixed impact parameter".into(),
+            ))
+        }
+    };
+    if aim != Aim::default() {
+        return Err((
+            "aim",
+            "a wall has no grains to aim at: leave `aim` out".into(),
+        ));
+    }
+    let cos_incidence = dot(n, u);
+    if cos_incidence <= 0.0 {
+        return Err((
+            "from_direction",
+            format!(
+                "the impactor would come from behind the wall: from_direction {from} makes an angle of {:.1} degrees with the wall's normal (less than 90 needed)",
+                cos_incidence.clamp(-1.0, 1.0).acos().to_degrees()
+            ),
+        ));
+    }
+    // centre of mass at P + b w + L u (w across the motion); grain i touches
+    // after travelling s_i = L + (b n.w - r_i + n.x_i) / (n.u)
+    let (first, reach) = grains
+        .iter()
+        .enumerate()
+        .map(|(i, &(x, r))| (i, (r - dot(n, x)) / cos_incidence))
+        .fold((0, f64::NEG_INFINITY), |a, x| if x.1 > a.1 { x } else { a });
+    let gap = gap.unwrap_or(DEFAULT_GAP_FRACTION * grains[first].1);
+    let across = V::across(u);
+    let l = gap + reach - b * dot(n, across) / cos_incidence;
+    Ok(Placement {
+        offset: along(along(point, b, across), l, u),
+        impact_parameter: b,
+        aim_point: point,
+        first_touch: (first, 0),
+        gap,
+        from: u,
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -454,5 +514,88 @@ mod tests {
         );
         let (mean, tol) = mean_4sigma(&b);
         assert!(mean.abs() < tol, "2D <b/B> = {mean} +- {tol}");
+    }
+
+    /// An impactor shot at a wall: after travelling the gap along -u its
+    /// first grain touches the wall (the largest r - n.x over the grains),
+    /// and its centre of mass passes b across the motion from `point`. In 2D
+    /// and in 3D, out of the plane too.
+    #[test]
+    fn an_impactor_placed_on_a_wall_touches_after_the_gap() {
+        fn check<V: Across>(grains: &[(V, f64)], point: V, n: V, u: V, b: f64) -> Placement<V> {
+            let p = place_on_wall(
+                grains,
+                (point, n),
+                (u, "u"),
+                Aim::default(),
+                ImpactParameter::Fixed(b),
+                Some(0.01),
+            )
+            .unwrap();
+            let start = along(p.offset, -0.01, u);
+            // the height of each grain's bottom over the wall
+            let heights: Vec<f64> = grains
+                .iter()
+                .map(|&(x, r)| dot(n, sub(along(start, 1.0, x), point)) - r)
+                .collect();
+            let lowest = heights.iter().copied().fold(f64::INFINITY, f64::min);
+            assert!(lowest.abs() < 1e-12, "{u:?}: {heights:?}");
+            assert!(heights[p.first_touch.0].abs() < 1e-12, "{heights:?}");
+            assert!((dot(V::across(u), sub(p.offset, point)) - b).abs() < 1e-12);
+            p
+        }
+        // a floor through (3, -1) facing +y (normal (0, 2) made unit); a
+        // two-grain impactor about its centre
+        let grains = [([-1.0, 0.0], 1.0), ([1.0, -0.4], 0.5)];
+        for (phi, b) in [(std::f64::consts::FRAC_PI_2, 0.0), (1.2, 0.3), (2.5, -1.0)] {
+            let u = [f64::cos(phi), f64::sin(phi)];
+            let p = check(&grains, [3.0, -1.0], [0.0, 1.0], u, b);
+            assert_eq!(p.first_touch.0, 0, "the big grain reaches lowest");
+        }
+        // 3D: a tilted wall, directions out of the plane
+        let grains3 = [
+            ([-1.0, 0.0, 0.3], 1.0),
+            ([1.0, -0.4, -0.2], 0.5),
+            ([0.0, 0.5, -1.0], 0.7),
+        ];
+        let n = [0.2, 0.9, -0.3];
+        let len = dot(n, n).sqrt();
+        let n = n.map(|c| c / len);
+        for (u, b) in [
+            ([0.1, 0.8, 0.5], 0.2),
+            ([0.0, 0.0, -1.0], -0.4),
+            ([0.3, 0.9, 0.0], 0.0),
+        ] {
+            let l = dot(u, u).sqrt();
+            let u = u.map(|c| c / l);
+            if dot(n, u) > 0.0 {
+                check(&grains3, [1.0, 2.0, -0.5], n, u, b);
+            }
+        }
+        let gap = place_on_wall(
+            &grains[1..],
+            ([3.0, -1.0], [0.0, 1.0]),
+            ([1f64.cos(), 1f64.sin()], "1 rad"),
+            Aim::default(),
+            ImpactParameter::Fixed(0.0),
+            None,
+        )
+        .unwrap()
+        .gap;
+        assert_eq!(gap, DEFAULT_GAP_FRACTION * 0.5);
+        let behind = place_on_wall(
+            &grains,
+            ([3.0, -1.0], [0.0, 1.0]),
+            ([(-0.1f64).cos(), (-0.1f64).sin()], "-0.1 rad"),
+            Aim::default(),
+            ImpactParameter::Fixed(0.0),
+            None,
+        );
+        let (field, why) = behind.unwrap_err();
+        assert_eq!(field, "from_direction");
+        assert!(
+            why.contains("from_direction -0.1 rad makes an angle of 95.7 degrees"),
+            "{why}"
+        );
     }
 }

@@ -404,11 +404,16 @@ pub(crate) mod scene_face {
         w: &WallSpec,
         imp: &ImpactorSpec,
     ) -> Result<crate::impact::Placement, (&'static str, String)> {
-        crate::scene::surroundings::place_on_wall(
-            grains,
-            w.point.to(),
-            w.normal.to(),
-            imp.from_direction.angle(),
+        let normal: [f64; 2] = w.normal.to();
+        let len = normal[0].hypot(normal[1]);
+        let n = [normal[0] / len, normal[1] / len];
+        let phi = imp.from_direction.angle();
+        let (s, c) = phi.sin_cos();
+        let grains: Vec<_> = grains.iter().map(|g| (g.position, g.radius)).collect();
+        crate::impact::place_on_wall(
+            &grains,
+            (w.point.to(), n),
+            ([c, s], &format!("{phi} rad")),
             imp.aim,
             imp.impact_parameter,
             imp.gap,

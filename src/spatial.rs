@@ -1,7 +1,7 @@
 //! The 3D glue: the rapier3d-f64 plugin and simulation of grains, compiled
 //! from the one source shared with [`crate::planar`] (see
 //! docs/dimensions.md), with the dimension's face ([`face`]), surfaces
-//! (walls, obstacles) included; scene files take them in 2D only for now.
+//! (walls, obstacles) included.
 
 pub use rapier3d_f64 as rapier;
 
@@ -462,16 +462,30 @@ pub(crate) mod scene_face {
         }
     }
 
-    /// An impactor shot at a wall: 2D only for now.
+    /// The placement of impactor `imp` shot at wall `w`
+    /// ([`crate::impact::place_on_wall`]).
     pub fn place_on_wall(
-        _: &[GrainInit],
-        _: &WallSpec,
-        _: &ImpactorSpec,
+        grains: &[GrainInit],
+        w: &WallSpec,
+        imp: &ImpactorSpec,
     ) -> Result<crate::impact::Placement<Point>, (&'static str, String)> {
-        Err((
-            "target",
-            "an impactor shot at a wall is 2D only for now: place the bodies above the wall with a velocity".into(),
-        ))
+        let n = DVec3::from_array(w.normal.to()).normalize().to_array();
+        let u = from_direction(&imp.from_direction).map_err(|r| ("from_direction", r))?;
+        let grains: Vec<_> = grains.iter().map(|g| (g.position, g.radius)).collect();
+        crate::impact::place_on_wall(
+            &grains,
+            (w.point.to(), n),
+            (
+                u,
+                &match imp.from_direction {
+                    Turn::Angle(a) => format!("{a} rad"),
+                    Turn::Xyz(x, y, z) => format!("({x}, {y}, {z})"),
+                },
+            ),
+            imp.aim,
+            imp.impact_parameter,
+            imp.gap,
+        )
     }
 
     pub(crate) use super::scene::surfaces::{check_surface_overlaps, placement_field, surface};

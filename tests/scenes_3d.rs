@@ -101,13 +101,53 @@ fn a_scene_with_a_wall_and_an_obstacle_in_the_plane_runs_in_3d_as_in_2d() {
     );
 }
 
+/// An impactor shot at a wall is placed and run in 3D as in 2D: an explicit
+/// three-grain aggregate shot at a tilted ceiling from -1.3 rad (a number:
+/// the direction in the x-y plane in both dimensions) with an impact
+/// parameter, beside the bodies of `plane_scene`. Spins are compared on the
+/// impact's own scale v / r = 9e7 rad/s (its grains spin up to 1.6e6 rad/s
+/// on the ceiling; 2.4e-10 of that measured after 8e-9 s, 4e-12 of v / r).
+#[test]
+fn an_impactor_shot_at_a_wall_runs_in_3d_as_in_2d() {
+    let on_the_ceiling = plane_limit(
+        &|(v, _)| {
+            format!(
+                "Wall((material: \"ice\", point: {p}, normal: {n})),
+        Impactor((
+            projectile: Aggregate(
+                material: \"ice\",
+                generator: Explicit(grains: [
+                    (position: {a0}, radius: 1e-5),
+                    (position: {a1}, radius: 1e-5),
+                    (position: {a2}, radius: 8e-6),
+                ]),
+                relax: None,
+            ),
+            target: 3,
+            speed: 900.0,
+            impact_parameter: Fixed(3e-6),
+            from_direction: -1.3,
+        )),",
+                p = v(0.0, 3e-4),
+                n = v(0.1, -1.0),
+                a0 = v(0.0, 0.0),
+                a1 = v(2e-5, 0.0),
+                a2 = v(1e-5, 1.7e-5),
+            )
+        },
+        900.0 / 1e-5,
+    );
+    assert!(on_the_ceiling >= 1, "the aggregate reached the ceiling");
+}
+
 /// Runs `plane_scene` with the bodies `extra(v, t)` in 2D and in 3D and
 /// compares them (see [`a_scene_in_the_plane_runs_in_3d_as_in_2d`]).
 /// How a scene writes a vector (x, y) and a turn about z.
 type Writers<'a> = (&'a dyn Fn(f64, f64) -> String, &'a dyn Fn(f64) -> String);
 
 /// Spins are compared to 1e-10 of `spin` (rad/s), the scene's largest.
-fn plane_limit(extra: &dyn Fn(Writers) -> String, spin: f64) {
+/// Returns the wall contacts at the end (the same in both).
+fn plane_limit(extra: &dyn Fn(Writers) -> String, spin: f64) -> usize {
     let (v2, t2) = (
         |x: f64, y: f64| format!("({x:e}, {y:e})"),
         |a: f64| format!("{a:e}"),
@@ -183,6 +223,7 @@ fn plane_limit(extra: &dyn Fn(Writers) -> String, spin: f64) {
         "plane limit: wall contacts at the end {}",
         o2.summary.wall_contacts
     );
+    o2.summary.wall_contacts
 }
 
 /// A 3D scene of two ice grains (1e-5 cm): one at (1e-4, -2e-4, 3e-4), the

@@ -637,3 +637,46 @@ fn a_trimesh_floor_is_the_half_space_floor() {
     assert!((la.dissipated.sliding - lb.dissipated.sliding).abs() <= 1e-12 * la.initial_kinetic);
     assert!((la.dissipated.twisting - lb.dissipated.twisting).abs() <= 1e-12 * la.initial_kinetic);
 }
+
+/// scenes/walls/3d_aggregate_on_wall.ron: a 20-grain 3D BPCA shot at the
+/// floor from 30 degrees off its normal. `coag check` places it with the
+/// gap to its first grain's contact; at 100 cm/s it sticks to the floor
+/// without losing a contact, at 2e4 cm/s it shatters (as the 2D
+/// aggregate_on_wall.ron from 2000 cm/s; measured in 3D: 18 of 19 contacts
+/// broken, 19 fragments); each budget closes to 1e-3.
+#[test]
+fn a_3d_aggregate_shot_at_a_wall_sticks_slow_and_shatters_fast() {
+    use coag::scene::Scene;
+    let f = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("scenes/walls/3d_aggregate_on_wall.ron");
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_coag"))
+        .arg("check")
+        .arg(&f)
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(stdout.contains("on the wall, gap 1.000e-7 cm"), "{stdout}");
+    let scene = Scene::load(&f).expect("loads");
+    assert_eq!(
+        scene,
+        Scene::from_ron(&scene.to_ron(), None).expect("reparses")
+    );
+    let sweep = spatial::experiment::SceneSweep::new(scene, Some(&f), None).unwrap();
+    let slow = sweep.run_one(0, &mut |_| {}).unwrap();
+    let o = &slow.outcome;
+    assert!(!o.bounced && o.broken_contacts == 0, "{o:?}");
+    assert_eq!(o.fragments, vec![20], "{o:?}");
+    assert!(slow.budget.residual.abs() < 1e-3, "{:?}", slow.budget);
+    let fast = sweep.run_one(4, &mut |_| {}).unwrap();
+    let o = &fast.outcome;
+    assert!(
+        o.catastrophic_disruption && o.broken_contacts >= 10,
+        "{o:?}"
+    );
+    assert!(fast.budget.residual.abs() < 1e-3, "{:?}", fast.budget);
+}
