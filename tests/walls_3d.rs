@@ -527,26 +527,34 @@ fn grain_stuck_to_a_dynamic_ball_conserves_momentum() {
     assert!(sim.ledger().kinetic_surfaces > 0.0);
 }
 
+/// `coag check` of scenes/walls/`name`: it passes, ending with "ok"; the
+/// path and the printout.
+fn check_scene(name: &str) -> (std::path::PathBuf, String) {
+    let f = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("scenes/walls")
+        .join(name);
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_coag"))
+        .arg("check")
+        .arg(&f)
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout).to_string();
+    assert!(
+        out.status.success(),
+        "{name}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert_eq!(stdout.lines().last(), Some("ok"), "{name}");
+    (f, stdout)
+}
+
 /// scenes/walls/3d_grain_on_floor.ron passes `coag check`, round-trips
 /// through RON, and in its first 4e-7 s the grain stays on the floor and
 /// the aggregate lands (two bodies on the wall), the ledger closed to 1e-3.
 #[test]
 fn the_3d_wall_scene_checks_round_trips_and_runs() {
     use coag::scene::Scene;
-    let f =
-        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scenes/walls/3d_grain_on_floor.ron");
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_coag"))
-        .arg("check")
-        .arg(&f)
-        .output()
-        .unwrap();
-    let stdout = String::from_utf8_lossy(&out.stdout);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    assert_eq!(stdout.lines().last(), Some("ok"));
+    let (f, stdout) = check_scene("3d_grain_on_floor.ron");
     assert!(
         stdout.contains("wall: ice, through (0, 0, 0) cm, normal (0, 0, 1)"),
         "{stdout}"
@@ -647,19 +655,7 @@ fn a_trimesh_floor_is_the_half_space_floor() {
 #[test]
 fn a_3d_aggregate_shot_at_a_wall_sticks_slow_and_shatters_fast() {
     use coag::scene::Scene;
-    let f = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("scenes/walls/3d_aggregate_on_wall.ron");
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_coag"))
-        .arg("check")
-        .arg(&f)
-        .output()
-        .unwrap();
-    let stdout = String::from_utf8_lossy(&out.stdout);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    let (f, stdout) = check_scene("3d_aggregate_on_wall.ron");
     assert!(stdout.contains("on the wall, gap 1.000e-7 cm"), "{stdout}");
     let scene = Scene::load(&f).expect("loads");
     assert_eq!(
