@@ -359,7 +359,7 @@ pub mod face {
 /// written, the surfaces and relaxation.
 pub(crate) mod scene_face {
     use super::world::GrainInit;
-    use crate::scene::{AggregateSpec, ImpactorSpec, Turn, WallSpec};
+    use crate::scene::{AggregateSpec, Turn};
 
     pub type Point = [f64; 2];
     pub type Shape = crate::aggregate::ShapeStats;
@@ -396,28 +396,6 @@ pub(crate) mod scene_face {
             let [x, y] = g.position;
             g.position = [c * x - s * y, s * x + c * y];
         }
-    }
-
-    /// The placement of impactor `imp` shot at wall `w`.
-    pub fn place_on_wall(
-        grains: &[GrainInit],
-        w: &WallSpec,
-        imp: &ImpactorSpec,
-    ) -> Result<crate::impact::Placement, (&'static str, String)> {
-        let normal: [f64; 2] = w.normal.to();
-        let len = normal[0].hypot(normal[1]);
-        let n = [normal[0] / len, normal[1] / len];
-        let phi = imp.from_direction.angle();
-        let (s, c) = phi.sin_cos();
-        let grains: Vec<_> = grains.iter().map(|g| (g.position, g.radius)).collect();
-        crate::impact::place_on_wall(
-            &grains,
-            (w.point.to(), n),
-            ([c, s], &format!("{phi} rad")),
-            imp.aim,
-            imp.impact_parameter,
-            imp.gap,
-        )
     }
 
     pub(crate) use super::scene::surfaces::{check_surface_overlaps, placement_field, surface};

@@ -401,7 +401,7 @@ pub mod face {
 /// as world-frame vectors; walls and obstacles (no impactor shot at a wall).
 pub(crate) mod scene_face {
     use super::world::GrainInit;
-    use crate::scene::{AggregateSpec, ImpactorSpec, Turn, WallSpec};
+    use crate::scene::{AggregateSpec, Turn};
     use glam::{DQuat, DVec3};
 
     pub type Point = [f64; 3];
@@ -460,32 +460,6 @@ pub(crate) mod scene_face {
         for g in grains {
             g.position = (q * DVec3::from_array(g.position)).to_array();
         }
-    }
-
-    /// The placement of impactor `imp` shot at wall `w`
-    /// ([`crate::impact::place_on_wall`]).
-    pub fn place_on_wall(
-        grains: &[GrainInit],
-        w: &WallSpec,
-        imp: &ImpactorSpec,
-    ) -> Result<crate::impact::Placement<Point>, (&'static str, String)> {
-        let n = DVec3::from_array(w.normal.to()).normalize().to_array();
-        let u = from_direction(&imp.from_direction).map_err(|r| ("from_direction", r))?;
-        let grains: Vec<_> = grains.iter().map(|g| (g.position, g.radius)).collect();
-        crate::impact::place_on_wall(
-            &grains,
-            (w.point.to(), n),
-            (
-                u,
-                &match imp.from_direction {
-                    Turn::Angle(a) => format!("{a} rad"),
-                    Turn::Xyz(x, y, z) => format!("({x}, {y}, {z})"),
-                },
-            ),
-            imp.aim,
-            imp.impact_parameter,
-            imp.gap,
-        )
     }
 
     pub(crate) use super::scene::surfaces::{check_surface_overlaps, placement_field, surface};

@@ -14,7 +14,7 @@ use crate::relax::{RelaxReport, RelaxSettings};
 use crate::scene::checks::{check_overlaps, finite_coords, finite_turn, positive};
 use crate::scene::{
     generator as scene_generator, Body, BodyKind, ImpactFrame, ImpactorSpec, Preparation,
-    Projectile, SceneError, SceneGenerator,
+    Projectile, SceneError, SceneGenerator, Turn,
 };
 use std::ops::Deref;
 
@@ -268,7 +268,22 @@ impl Placer<'_> {
         let (mut grains, shape, relaxation) = self.projectile(k, imp, progress)?;
         let target = bodies[t].as_ref().expect("targets are placed in pass 1");
         let placement = if let Some(w) = wall {
-            sf::place_on_wall(&grains, w, imp).map_err(|(name, r)| err(f(name), r))?
+            // the wall's unit normal as the world makes its half-space
+            let n = face::unit_vector(w.normal.to()).expect("a checked normal");
+            let at: Vec<(Point, f64)> = grains.iter().map(|g| (g.position, g.radius)).collect();
+            let written = match imp.from_direction {
+                Turn::Angle(a) => format!("{a} rad"),
+                t => t.to_string(),
+            };
+            crate::impact::place_on_wall(
+                &at,
+                (w.point.to(), n.to_array()),
+                (from, &written),
+                imp.aim,
+                imp.impact_parameter,
+                imp.gap,
+            )
+            .map_err(|(name, r)| err(f(name), r))?
         } else {
             let tg: Vec<AggGrain> = target.grains.iter().map(agg_grain).collect();
             let tm: Vec<f64> = target.grains.iter().map(|g| self.mass_of(g)).collect();
