@@ -178,9 +178,11 @@ pub struct SizeBin {
     pub site_smaller_other: f64,
 }
 
-/// Per-size summary over `bins` logarithmic bins from `lo` to `hi`.
+/// Per-size summary over `bins` logarithmic bins from `lo` to `hi` (one
+/// bin if `lo` = `hi`).
 pub fn by_size(impacts: &[ImpactRecord], lo: f64, hi: f64, bins: usize) -> Vec<SizeBin> {
-    let bins = bins.max(1);
+    // one grain size (lo = hi): one bin, not empty ones before it
+    let bins = if lo < hi { bins.max(1) } else { 1 };
     let edge = |k: usize| lo * (hi / lo).powf(k as f64 / bins as f64);
     (0..bins)
         .map(|k| {
@@ -354,8 +356,7 @@ pub fn text<V>(result: &GrowthResultOf<V>) -> String {
             "broken",
             "site< r/other"
         );
-        let bins = if d.a_min < d.a_max { 5 } else { 1 };
-        for b in by_size(&run.impacts, d.a_min, d.a_max, bins) {
+        for b in by_size(&run.impacts, d.a_min, d.a_max, 5) {
             let _ = writeln!(
                 s,
                 "  {:>6.3} - {:>6.3} {:>7} {:>7} {:>6} {:>10.1} {:>10.3} {:>9.2}% {:>6} {:>6} {:>6.1}/{:<6.1}",
@@ -410,5 +411,13 @@ mod tests {
         assert_eq!(c.extra, vec![(1, 3)]);
         assert!(!c.identical());
         assert!(NetworkComparison::of(&[(0, 1)], &[(0, 1)]).identical());
+    }
+
+    #[test]
+    fn one_grain_size_is_one_bin() {
+        let one = by_size(&[], 1e-5, 1e-5, 5);
+        assert_eq!(one.len(), 1);
+        assert_eq!((one[0].lo, one[0].hi), (1e-5, 1e-5));
+        assert_eq!(by_size(&[], 1e-6, 1e-5, 5).len(), 5);
     }
 }
