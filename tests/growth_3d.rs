@@ -183,17 +183,16 @@ fn rigid_motion_removal_in_3d() {
         DVec3::new(2e5, -3e5, 1e5),
         DVec3::new(1e-5, -2e-5, 0.5e-5),
     );
-    let mut sim = build(&|_, x| (v0 + w0.cross(x - c), w0));
-    let (lin, rot) = sim.adhesion.kinetic_energy(&sim.world.bodies);
-    remove_rigid_motion(&mut sim, &members);
-    let (lin1, rot1) = sim.adhesion.kinetic_energy(&sim.world.bodies);
-    println!("rigid: kinetic {:e} -> {:e}", lin + rot, lin1 + rot1);
-    assert!(
-        lin1 + rot1 < 1e-24 * (lin + rot),
-        "{} of {}",
-        lin1 + rot1,
+    let kinetic = |sim: &Simulation| {
+        let (lin, rot) = sim.adhesion.kinetic_energy(&sim.world.bodies);
         lin + rot
-    );
+    };
+    let mut sim = build(&|_, x| (v0 + w0.cross(x - c), w0));
+    let k0 = kinetic(&sim);
+    remove_rigid_motion(&mut sim, &members);
+    let k1 = kinetic(&sim);
+    println!("rigid: kinetic {k0:e} -> {k1:e}");
+    assert!(k1 < 1e-24 * k0, "{k1} of {k0}");
 
     // a random motion: momentum and angular momentum (cgs) removed
     let r = |k: usize, j: usize| ((k * 7 + j * 3) % 11) as f64 / 11.0 - 0.5;
@@ -225,9 +224,9 @@ fn rigid_motion_removal_in_3d() {
             .sum();
         (p, l)
     };
-    let (p0, l0) = moments(&sim);
+    let ((p0, l0), k0) = (moments(&sim), kinetic(&sim));
     remove_rigid_motion(&mut sim, &members);
-    let (p1, l1) = moments(&sim);
+    let ((p1, l1), k1) = (moments(&sim), kinetic(&sim));
     println!(
         "random: |P| {:e} -> {:e}, |L| {:e} -> {:e}",
         p0.length(),
@@ -238,18 +237,6 @@ fn rigid_motion_removal_in_3d() {
     assert!(p1.length() < 1e-13 * p0.length(), "{p1} of {p0}");
     assert!(l1.length() < 1e-12 * l0.length(), "{l1} of {l0}");
     // the motion was not rigid: some of it is left, less than before
-    let (k0, k1) = {
-        let mut fresh = build(&|k, _| {
-            (
-                DVec3::new(r(k, 0), r(k, 1), r(k, 2)) * 40.0,
-                DVec3::new(r(k, 3), r(k, 4), r(k, 5)) * 4e6,
-            )
-        });
-        let (a, b) = fresh.adhesion.kinetic_energy(&fresh.world.bodies);
-        remove_rigid_motion(&mut fresh, &members);
-        let (c, d) = fresh.adhesion.kinetic_energy(&fresh.world.bodies);
-        (a + b, c + d)
-    };
     assert!(0.0 < k1 && k1 < k0, "{k1} of {k0}");
 }
 
