@@ -494,16 +494,11 @@ pub fn remove_rigid_motion(sim: &mut Simulation, members: &[GrainId]) {
         let (t, v) = (face::coords(b.translation()), face::coords(b.linvel()));
         (gr.mass, gr.inertia, t, v, face::spin_coords(b.angvel()))
     };
-    let (xc, vc) = mass_centre_motion(members.iter().map(|&g| {
-        let (m, _, t, v, _) = motion(g);
-        (m, t, v)
-    }));
-    let parts: Vec<RigidPart<P>> = members
+    let motions: Vec<RigidPart<P>> = members.iter().map(|&g| motion(g)).collect();
+    let (xc, vc) = mass_centre_motion(motions.iter().map(|&(m, _, t, v, _)| (m, t, v)));
+    let parts: Vec<RigidPart<P>> = motions
         .iter()
-        .map(|&g| {
-            let (m, i, t, v, w) = motion(g);
-            (m, i, sub(t, xc), sub(v, vc), w)
-        })
+        .map(|&(m, i, t, v, w)| (m, i, sub(t, xc), sub(v, vc), w))
         .collect();
     let w = P::rigid_spin(&parts);
     for (&g, &(_, _, r, dv, spin)) in members.iter().zip(&parts) {
