@@ -173,10 +173,11 @@ pub fn grow(
             }
             lost_all.push(impact_of[g as usize]);
         }
+        let present_set: HashSet<GrainId> = present.iter().copied().collect();
         members = main
             .iter()
             .copied()
-            .filter(|g| present.contains(g))
+            .filter(|g| present_set.contains(g))
             .collect();
         members.sort_unstable();
         let porosity_after = P::porosity(&aggregate_of(&sim, &members, &impact_of));
