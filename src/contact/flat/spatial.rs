@@ -218,30 +218,47 @@ impl PairModel {
             }
             out.sliding_energy = 0.5 * ks * st.s.length_squared();
         }
+        // the twist (phi, dphi/dtheta_j) at the final strain, for the springs
+        let mut twist_now = None;
         if let Some(tw) = &self.twisting {
             let kt = tw.stiffness;
-            let phi = st.twist().0;
+            let phi = st.twist();
+            let mut now = phi;
             let m_crit = tw.critical_torque_xy(x, y);
-            if tw.slip && kt * phi.abs() > m_crit {
-                let before = self.flat_springs_at(&st, [x, y]);
+            if tw.slip && kt * phi.0.abs() > m_crit {
+                let before = self.flat_springs_with(&st, [x, y], Some(phi));
                 // the surface's frame turns about its own pointer
-                st.gj = rotation_about(st.uj, (m_crit / kt).copysign(phi) - phi) * st.gj;
-                let phi_after = st.twist().0;
-                out.twisting_dissipated += 0.5 * kt * (phi * phi - phi_after * phi_after);
-                out.twisting_slip_jump = Some(jump(&before, &self.flat_springs_at(&st, [x, y])));
+                st.gj = rotation_about(st.uj, (m_crit / kt).copysign(phi.0) - phi.0) * st.gj;
+                now = st.twist();
+                out.twisting_dissipated += 0.5 * kt * (phi.0 * phi.0 - now.0 * now.0);
+                let after = self.flat_springs_with(&st, [x, y], Some(now));
+                out.twisting_slip_jump = Some(jump(&before, &after));
                 slipped = true;
             }
-            out.twisting_energy = 0.5 * kt * st.twist().0.powi(2);
+            out.twisting_energy = 0.5 * kt * now.0.powi(2);
+            twist_now = Some(now);
         }
         if slipped {
             *ptr = st.pointers(g);
         }
-        self.flat_springs_at(&st, [x, y])
+        self.flat_springs_with(&st, [x, y], twist_now)
     }
 
     /// The springs' generalized forces at strain `st`, x = a/a0 (y = x^(1/2)).
     #[inline]
-    fn flat_springs_at(&self, st: &Strain, [x, y]: [f64; 2]) -> Springs {
+    fn flat_springs_at(&self, st: &Strain, xy: [f64; 2]) -> Springs {
+        self.flat_springs_with(st, xy, None)
+    }
+
+    /// [`PairModel::flat_springs_at`] with the twist and dphi/dtheta_j of
+    /// `st` when known (`None`: computed).
+    #[inline]
+    fn flat_springs_with(
+        &self,
+        st: &Strain,
+        [x, y]: [f64; 2],
+        twist_now: Option<(f64, DVec3)>,
+    ) -> Springs {
         let r = self.radius_i;
         let mut res = Springs::default();
         if let Some(rl) = &self.rolling {
@@ -256,7 +273,7 @@ impl PairModel {
             res.torque_i -= st.ui.cross(st.s) * (ks * r);
         }
         if let Some(tw) = &self.twisting {
-            let (phi, g) = st.twist();
+            let (phi, g) = twist_now.unwrap_or_else(|| st.twist());
             res.torque_i += g * (tw.stiffness * phi);
         }
         res.torque_j = -res.torque_i;
