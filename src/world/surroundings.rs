@@ -81,6 +81,28 @@ impl SurfaceInit {
     }
 }
 
+impl SurfaceShape {
+    /// The collider's shape, lengths (cm) divided by `l` (cm per unit of
+    /// the world; 1 keeps them in cm). The normal of a half-space must be
+    /// finite and non-zero (checked by `check_surface`).
+    pub(crate) fn collider_shape(&self, l: f64) -> SharedShape {
+        match self {
+            SurfaceShape::HalfSpace { normal } => {
+                SharedShape::halfspace(face::unit_vector(*normal).expect("a checked normal"))
+            }
+            SurfaceShape::Cuboid { half_extents: h } => face::cuboid(face::vector(*h) / l),
+            SurfaceShape::Ball { radius } => SharedShape::ball(radius / l),
+            SurfaceShape::Polyline { points } => SharedShape::polyline(
+                points
+                    .iter()
+                    .map(|p| face::vector(face::in_plane(p[0] / l, p[1] / l)))
+                    .collect(),
+                None,
+            ),
+        }
+    }
+}
+
 impl Surroundings {
     /// Whether every surface is fixed and at rest (the neighbour-list
     /// pipeline can run; else the simulation steps with rapier's pipeline,
@@ -192,20 +214,7 @@ pub(super) fn insert_surface(
 ) -> ColliderHandle {
     let u: Units = *adhesion.units();
     let l = u.length;
-    let shape = match &s.shape {
-        SurfaceShape::HalfSpace { normal } => {
-            SharedShape::halfspace(face::unit_vector(*normal).expect("a checked normal"))
-        }
-        SurfaceShape::Cuboid { half_extents: h } => face::cuboid(face::vector(*h) / l),
-        SurfaceShape::Ball { radius } => SharedShape::ball(radius / l),
-        SurfaceShape::Polyline { points } => SharedShape::polyline(
-            points
-                .iter()
-                .map(|p| face::vector(face::in_plane(p[0] / l, p[1] / l)))
-                .collect(),
-            None,
-        ),
-    };
+    let shape = s.shape.collider_shape(l);
     let builder = if !s.fixed {
         RigidBodyBuilder::dynamic()
             .can_sleep(false)

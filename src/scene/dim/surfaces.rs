@@ -126,14 +126,7 @@ pub(crate) fn penetration(s: &SurfaceInit, centre: Coords, r: f64) -> f64 {
             return r - n.dot(pt - pose.translation);
         }
         SurfaceShape::Ball { radius } => return r - ((pt - pose.translation).length() - radius),
-        SurfaceShape::Cuboid { half_extents } => face::cuboid(face::vector(*half_extents)),
-        SurfaceShape::Polyline { points } => SharedShape::polyline(
-            points
-                .iter()
-                .map(|p| face::vector(face::in_plane(p[0], p[1])))
-                .collect(),
-            None,
-        ),
+        SurfaceShape::Cuboid { .. } | SurfaceShape::Polyline { .. } => s.shape.collider_shape(1.0),
     };
     let proj = shape.project_point(&pose, pt, false);
     let d = (proj.point - pt).length();
