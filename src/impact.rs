@@ -568,9 +568,8 @@ mod tests {
         ] {
             let l = dot(u, u).sqrt();
             let u = u.map(|c| c / l);
-            if dot(n, u) > 0.0 {
-                check(&grains3, [1.0, 2.0, -0.5], n, u, b);
-            }
+            assert!(dot(n, u) > 0.0, "{u:?} comes from in front of the wall");
+            check(&grains3, [1.0, 2.0, -0.5], n, u, b);
         }
         let gap = place_on_wall(
             &grains[1..],
