@@ -49,7 +49,8 @@ pub mod run;
 #[path = "scene/dim/mod.rs"]
 pub mod scene;
 
-/// No surfaces in 3D: no outlines.
+/// The 3D surfaces have no outlines in a frame ([`crate::run::SurfaceOutline`]
+/// is 2D).
 mod outlines {
     pub fn surface_outlines(_: &super::world::Simulation) -> Vec<crate::run::SurfaceOutline> {
         Vec::new()
@@ -398,7 +399,8 @@ pub mod face {
 
 /// What a scene needs of the dimension (see `crate::planar::scene_face`):
 /// in 3D, positions as 3-vectors, orientations as rotation vectors, spins
-/// as world-frame vectors; walls and obstacles (no impactor shot at a wall).
+/// as world-frame vectors; walls and obstacles, and an impactor shot at a
+/// wall.
 pub(crate) mod scene_face {
     use super::world::GrainInit;
     use crate::scene::{AggregateSpec, ImpactorSpec, Turn, WallSpec};

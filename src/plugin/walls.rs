@@ -5,9 +5,10 @@
 //!
 //! A surface is any collider that is not a grain (a half-space, cuboid,
 //! ball, polyline, convex polygon or polyhedron: a shape parry projects
-//! points on), on a fixed, kinematic or dynamic body, or without a body. The geometry of a grain against it is parry's
-//! projection of the grain centre on the shape (the nearest point of its
-//! boundary), the surface taken as flat there. The reaction goes to a
+//! points on), on a fixed, kinematic or dynamic body, or without a body.
+//! The geometry of a grain against it is parry's projection of the grain
+//! centre on the shape (the nearest point of its boundary), the surface
+//! taken as flat there. The reaction goes to a
 //! dynamic surface's body as an impulse (see [`Adhesion::push_forces`]).
 //! Rapier's own response between a grain and a surface stays off (the
 //! grain's solver groups are empty); pairs of non-grain colliders keep
