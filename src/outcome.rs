@@ -52,8 +52,8 @@
 //! ([`Point::fit_rotation`]: the angle in 2D, Kabsch's rotation in 3D), the
 //! bond angle ([`Point::angle`]: signed in 2D, the angle between the bond
 //! vectors in 3D), and the porosity of [`Compaction`] (2D the hull's, 3D
-//! 1 - the filling factor). A 3D world has no surfaces yet, so a 3D
-//! collision always has a body of grains as target.
+//! 1 - the filling factor). The target is a body of grains or, for an
+//! impactor shot at a wall, the surroundings, in both dimensions.
 
 use super::face;
 pub use super::face::{frame, Frame};

@@ -26,7 +26,6 @@ macro_rules! world_surroundings {
     };
 }
 
-// the surfaces' fields and helpers of the shared source go unused in 3D
 #[allow(clippy::duplicate_mod)]
 #[path = "convergence/dim.rs"]
 pub mod convergence;
@@ -56,13 +55,13 @@ mod outlines {
         Vec::new()
     }
 }
-#[allow(clippy::duplicate_mod, dead_code)]
+#[allow(clippy::duplicate_mod)]
 #[path = "plugin/mod.rs"]
 pub mod plugin;
 #[allow(clippy::duplicate_mod)]
 #[path = "relax.rs"]
 pub mod relax;
-#[allow(clippy::duplicate_mod, dead_code)]
+#[allow(clippy::duplicate_mod)]
 #[path = "world.rs"]
 pub mod world;
 

@@ -96,6 +96,10 @@ fn collide_wall_rejects_bad_options() {
         ),
         (vec!["--wall", "--angle=-5", "--velocity", "10"], "--angle"),
         (vec!["--angle", "10", "--velocity", "10"], "--wall"),
+        (
+            vec!["--wall", "--velocity", "10", "--dim", "3"],
+            "--wall is 2D only in `coag collide`",
+        ),
     ] {
         let mut all = vec!["collide", "--material", "ice", "--radius", "1e-5"];
         all.extend(args.iter());

@@ -82,7 +82,7 @@ pub fn run(args: Args) -> CliResult {
         }
     };
     if args.dim == 3 && args.wall {
-        return Err("--wall is 2D only (no surfaces in 3D yet); leave out --dim 3".into());
+        return Err("--wall is 2D only in `coag collide`; for a grain on a 3D wall write a scene (scenes/walls/3d_grain_on_floor.ron) and `coag run` it".into());
     }
     let r1 = positive("radius", args.radius)?;
     let r2 = positive("radius2", args.radius2.unwrap_or(r1))?;
