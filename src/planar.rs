@@ -203,6 +203,39 @@ pub mod face {
     pub fn make_pointers(n: Vector, ri: Rot, rj: Rot) -> Ptrs {
         PairModel::make_pointers([n.x, n.y], ri, rj)
     }
+    /// Whether the glue hands contacts to [`evaluate_lanes`] in batches: not
+    /// in 2D, where every contact goes through [`evaluate`].
+    pub const BATCHED: bool = false;
+    /// Contacts per batch (none is made).
+    pub const LANES: usize = 4;
+    /// What [`evaluate_lanes`] would fill: nothing, there are no batches in 2D.
+    #[derive(Default)]
+    pub struct Batch(());
+    /// The poses of a batch: none in 2D.
+    #[derive(Default)]
+    pub struct Lanes(());
+    impl Lanes {
+        #[inline]
+        pub fn set(&mut self, _: usize, _: Vector, _: [Rot; 2], _: &Ptrs, _: f64) {}
+    }
+    /// No batches in 2D.
+    #[inline]
+    pub fn lanes_apply(_: &PairModel) -> bool {
+        false
+    }
+    /// No batches in 2D: nothing.
+    #[inline]
+    pub fn evaluate_lanes(_: &PairModel, _: &Lanes, _: &mut Batch) {}
+    /// Never: no lane is done in 2D.
+    #[inline]
+    pub fn lane_done(_: &Batch, _: usize) -> bool {
+        false
+    }
+    /// Not called in 2D (no lane is done): an empty output.
+    #[inline]
+    pub fn lane(_: &Batch, _: usize) -> (Output, f64) {
+        (Output::default(), 0.0)
+    }
     /// The contact at the poses of `a`, applying its slips to `p`.
     #[inline]
     pub fn evaluate(m: &PairModel, a: &Args, p: Option<&mut Ptrs>) -> Option<Output> {

@@ -70,6 +70,7 @@ pub mod world;
 /// quaternion the plugin keeps, the spin a vector.
 pub mod face {
     use crate::contact::spatial::rotation_by_vector;
+    use crate::contact::spatial::{SpatialBatch, SpatialLanes};
     use crate::contact::{
         ForceJump, PairModel, SpatialFlatGeometry, SpatialFlatPointers, SpatialOutput,
         SpatialPointers,
@@ -245,6 +246,36 @@ pub mod face {
     #[inline]
     pub fn energy_at_break(m: &PairModel, rel: Vector, r: [Rot; 2], p: Option<&Ptrs>) -> f64 {
         m.spatial_energy_at_break(rel, r[0], r[1], p)
+    }
+    /// Whether the glue hands contacts to [`evaluate_lanes`] in batches.
+    pub const BATCHED: bool = true;
+    /// Contacts per batch of [`evaluate_lanes`].
+    pub const LANES: usize = crate::contact::spatial::LANES;
+    /// What [`evaluate_lanes`] gives.
+    pub type Batch = SpatialBatch;
+    /// The poses of a batch ([`SpatialLanes::set`]).
+    pub type Lanes = SpatialLanes;
+    /// Whether model `m`'s contacts go in lanes.
+    #[inline]
+    pub fn lanes_apply(m: &PairModel) -> bool {
+        m.lanes_apply()
+    }
+    /// The contacts at `poses`, all of model `m`, at once into `b`
+    /// ([`PairModel::evaluate_spatial_lanes`]). A lane not done must go
+    /// through [`evaluate`].
+    #[inline]
+    pub fn evaluate_lanes(m: &PairModel, poses: &Lanes, b: &mut Batch) {
+        m.evaluate_spatial_lanes(poses, b);
+    }
+    /// Whether lane `l` of `b` was evaluated.
+    #[inline]
+    pub fn lane_done(b: &Batch, l: usize) -> bool {
+        b.done(l)
+    }
+    /// Lane `l`'s output and centre distance.
+    #[inline]
+    pub fn lane(b: &Batch, l: usize) -> (Output, f64) {
+        b.lane(l)
     }
     /// Force on j of an output.
     #[inline]

@@ -440,12 +440,17 @@ pub fn rotation_by(phi: f64) -> [f64; 2] {
 #[inline]
 fn small_angle(s: f64, c: f64) -> f64 {
     if c > 0.0 && s.abs() <= 1e-3 * c {
-        let t = s / c;
-        let t2 = t * t;
-        t * (1.0 - t2 / 3.0 * (1.0 - 0.6 * t2))
+        small_angle_series(s / c)
     } else {
         s.atan2(c)
     }
+}
+
+/// atan t by its series to t^5, for |t| <= 1e-3 ([`small_angle`]).
+#[inline(always)]
+fn small_angle_series(t: f64) -> f64 {
+    let t2 = t * t;
+    t * (1.0 - t2 / 3.0 * (1.0 - 0.6 * t2))
 }
 
 #[cfg(test)]

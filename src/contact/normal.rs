@@ -158,15 +158,13 @@ pub fn radius_ratio_newton<const MIN: usize>(d: f64, y0: f64) -> Option<(f64, f6
         let c = d * HALF_INV_CBRT6;
         let mut y = y0;
         for k in 0..4 {
-            let y2 = y * y;
-            let fp = 4.0 * y2 * y - 2.0 / 3.0;
+            let (y2, fp) = newton_slope(y);
             if fp < 0.3 {
                 break;
             }
-            let dy = (y2 * y2 - 2.0 / 3.0 * y - c) / fp;
+            let dy = newton_correction(y, y2, fp, c);
             y -= dy;
-            // error of the new y: (f''/2f') dy^2 = 6 y^2 dy^2 / f'
-            if k + 1 >= MIN && 6.0 * y2 * dy * dy <= 1e-16 * y * fp {
+            if k + 1 >= MIN && newton_converged(y, y2, fp, dy) {
                 return Some((y * y, y));
             }
         }
@@ -175,8 +173,28 @@ pub fn radius_ratio_newton<const MIN: usize>(d: f64, y0: f64) -> Option<(f64, f6
     Some((x, x.sqrt()))
 }
 
-/// 1 / (2 6^(1/3)).
-const HALF_INV_CBRT6: f64 = 0.5 / CBRT6;
+/// 1 / (2 6^(1/3)): c = d / (2 6^(1/3)) of the quartic y^4 - (2/3) y - c.
+pub(crate) const HALF_INV_CBRT6: f64 = 0.5 / CBRT6;
+
+/// y^2 and the slope f'(y) = 4 y^3 - 2/3 of the quartic f(y) = y^4 - (2/3) y - c.
+#[inline(always)]
+pub(crate) fn newton_slope(y: f64) -> (f64, f64) {
+    let y2 = y * y;
+    (y2, 4.0 * y2 * y - 2.0 / 3.0)
+}
+
+/// The Newton correction f(y) / f'(y) of the quartic, with y^2 and f' given.
+#[inline(always)]
+pub(crate) fn newton_correction(y: f64, y2: f64, fp: f64, c: f64) -> f64 {
+    (y2 * y2 - 2.0 / 3.0 * y - c) / fp
+}
+
+/// Whether the error of the corrected y, (f''/2f') dy^2 = 6 y^2 dy^2 / f'
+/// (y^2 and f' of the y before), is below 1e-16 y.
+#[inline(always)]
+pub(crate) fn newton_converged(y: f64, y2: f64, fp: f64, dy: f64) -> bool {
+    6.0 * y2 * dy * dy <= 1e-16 * y * fp
+}
 
 /// F/F_c = 4 (x^3 - x y) with y = x^(1/2) given.
 #[inline]

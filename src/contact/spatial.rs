@@ -59,10 +59,14 @@
 //! its plain arrays and angle formulas (its hot path is unchanged).
 
 use super::{
-    roll_split, rotation_by, small_angle, ForceJump, JkrState, PairModel, PairOutput, Tangential,
+    roll_split, rotation_by, small_angle, small_angle_series, ForceJump, JkrState, PairModel,
+    PairOutput, Tangential,
 };
 use glam::{DQuat, DVec3};
 use serde::{Deserialize, Serialize};
+
+mod batch;
+pub use batch::{SpatialBatch, SpatialLanes, LANES};
 
 /// What one 3D contact evaluation produces: forces and torques are vectors.
 pub type SpatialOutput = PairOutput<DVec3, DVec3>;
@@ -126,21 +130,49 @@ pub(crate) fn rotation_by_vector(v: DVec3) -> DQuat {
 /// dphi/dtheta_j (see the module docs).
 #[inline(always)]
 pub(super) fn twist(gi: DQuat, gj: DQuat, ui: DVec3) -> (f64, DVec3) {
-    let d = gj * gi.conjugate();
-    let (mut w, mut v) = (d.w, DVec3::new(d.x, d.y, d.z));
-    if w < 0.0 {
-        // the same rotation, with the twist in (-pi, pi]
-        w = -w;
-        v = -v;
-    }
-    let s = v.dot(ui);
-    let den = w * w + s * s;
-    if den < 1e-30 {
+    let t = TwistTerms::of(gi, gj, ui);
+    if t.den < 1e-30 {
         // a half-turn swing: the twist is undefined
         return (0.0, DVec3::ZERO);
     }
-    let g = (ui * (w * w) + v.cross(ui) * w + v * s) * (1.0 / den);
-    (2.0 * half_twist(s, w), g)
+    (2.0 * half_twist(t.s, t.w), t.gradient(ui))
+}
+
+/// The relative rotation D = G_j G_i^-1 = (w, v) of a contact's frames,
+/// taken with w >= 0 (the twist in (-pi, pi]), s = v.u_i and w^2 + s^2.
+#[derive(Clone, Copy)]
+pub(super) struct TwistTerms {
+    pub(super) w: f64,
+    pub(super) v: DVec3,
+    pub(super) s: f64,
+    pub(super) den: f64,
+}
+
+impl TwistTerms {
+    #[inline(always)]
+    pub(super) fn of(gi: DQuat, gj: DQuat, ui: DVec3) -> TwistTerms {
+        let d = gj * gi.conjugate();
+        let (mut w, mut v) = (d.w, DVec3::new(d.x, d.y, d.z));
+        if w < 0.0 {
+            // the same rotation, with the twist in (-pi, pi]
+            w = -w;
+            v = -v;
+        }
+        let s = v.dot(ui);
+        TwistTerms {
+            w,
+            v,
+            s,
+            den: w * w + s * s,
+        }
+    }
+
+    /// dphi/dtheta_j = (w^2 u_i + w v x u_i + s v) / (w^2 + s^2).
+    #[inline(always)]
+    pub(super) fn gradient(&self, ui: DVec3) -> DVec3 {
+        let (w, v, s) = (self.w, self.v, self.s);
+        (ui * (w * w) + v.cross(ui) * w + v * s) * (1.0 / self.den)
+    }
 }
 
 /// atan2(s, w) for the twist: [`small_angle`] (its series up to |s/w| =
@@ -149,16 +181,26 @@ pub(super) fn twist(gi: DQuat, gj: DQuat, ui: DVec3) -> (f64, DVec3) {
 /// up to 0.2 rad, the relaxing aggregates' usual ones, without the call).
 #[inline(always)]
 fn half_twist(s: f64, w: f64) -> f64 {
-    let a = s.abs();
-    if w > 0.0 && a > 1e-3 * w && a <= 0.1 * w {
-        let t = s / w;
-        let u = t * t;
-        // atan t = t sum_k (-u)^k / (2k + 1), k = 0..8, by Horner
-        let p = ATAN_SERIES.iter().rev().fold(0.0, |p, c| p * u + c);
-        t * p
-    } else {
-        small_angle(s, w)
+    match half_twist_series(s, w) {
+        (true, a) => a,
+        (false, _) => small_angle(s, w),
     }
+}
+
+/// [`half_twist`] where one of its series applies (|s/w| <= 0.1, w > 0):
+/// (true, the angle), else (false, a value to ignore). Branch-free, for the
+/// lanes of [`batch`].
+#[inline(always)]
+pub(super) fn half_twist_series(s: f64, w: f64) -> (bool, f64) {
+    let a = s.abs();
+    let t = s / w;
+    let u = t * t;
+    let wide = (w > 0.0) & (a > 1e-3 * w) & (a <= 0.1 * w);
+    let small = (w > 0.0) & (a <= 1e-3 * w);
+    // atan t = t sum_k (-u)^k / (2k + 1), k = 0..8, by Horner
+    let p = ATAN_SERIES.iter().rev().fold(0.0, |p, c| p * u + c);
+    let angle = if wide { t * p } else { small_angle_series(t) };
+    (wide | small, angle)
 }
 
 /// The coefficients (-1)^k / (2k + 1), k = 0..8, of [`half_twist`]'s series.

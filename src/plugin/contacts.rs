@@ -23,83 +23,173 @@ impl Adhesion {
         self.forces.resize(self.grains.len(), Default::default());
         let mut stored = Stored::default();
         let far = self.grains.len() >= PREFETCH_GRAINS;
+        let lanes = face::BATCHED && self.tangential;
+        let mut batch = (face::Lanes::default(), face::Batch::default());
         let mut k = 0;
         while k < self.contacts.len() {
-            if let Some(ahead) = self.contacts.get(k + PREFETCH_AHEAD).filter(|_| far) {
-                let (i, j) = (ahead.i as usize, ahead.j as usize);
-                prefetch(&self.scratch, i);
-                prefetch(&self.scratch, j);
-                prefetch(&self.forces, i);
-                prefetch(&self.forces, j);
+            if lanes && k + face::LANES <= self.contacts.len() {
+                if far {
+                    for l in 0..face::LANES {
+                        self.prefetch_contact(k + PREFETCH_AHEAD + l);
+                    }
+                }
+                if let Some((done, broke)) = self.evaluate_lanes(k, kick, &mut stored, &mut batch) {
+                    k += done;
+                    if broke {
+                        self.break_contact(k);
+                    }
+                    continue;
+                }
+            }
+            if far {
+                self.prefetch_contact(k + PREFETCH_AHEAD);
             }
             let c = self.contacts[k];
             if self.evaluate_contact(k, c, kick, &mut stored) {
                 k += 1;
             } else {
-                let (si, sj) = (self.scratch[c.i as usize], self.scratch[c.j as usize]);
-                let rel = sj.pos - si.pos;
-                let ptr = if self.tangential {
-                    Some(&self.pointers[k])
-                } else {
-                    None
-                };
-                let model = &self.models[c.model as usize];
-                self.dissipated.breaking +=
-                    face::energy_at_break(model, rel, [si.rot, sj.rot], ptr);
-                // Event correction: the last step carried the pair beyond the
-                // break overlap under the JKR force F of the last evaluation,
-                // of which the kinetic estimate holds the leapfrog's half
-                // F (d_now - d_last) / 2, while the ledger swaps U_n(last)
-                // for U_n(break) booked as dissipated. An extra normal force
-                // over this step does the work that keeps the ledger level.
-                let excess = c.last.break_excess(model, c_dist(rel));
-                let f_c = model.jkr.pull_off_force;
-                self.event_correction(c.i, Partner::Grain(c.j), -excess, f_c);
-                self.broken.push(BrokenContact {
-                    i: c.i,
-                    j: c.j,
-                    time: self.time,
-                });
-                if let Some(nb) = &mut self.neighbours {
-                    // the pair is within the pull-off gap: it may touch again
-                    nb.pairs.push((c.i, c.j));
-                }
-                self.remove_contact(k);
+                self.break_contact(k);
             }
         }
         self.stored = stored;
         kick
     }
 
+    /// Prefetches the state and forces of contact k's grains, if there is one.
+    #[inline]
+    fn prefetch_contact(&self, k: usize) {
+        if let Some(c) = self.contacts.get(k) {
+            let (i, j) = (c.i as usize, c.j as usize);
+            prefetch(&self.scratch, i);
+            prefetch(&self.scratch, j);
+            prefetch(&self.forces, i);
+            prefetch(&self.forces, j);
+        }
+    }
+
+    /// Books the break of contact k (found broken in this step's state) and
+    /// removes it.
+    fn break_contact(&mut self, k: usize) {
+        let c = self.contacts[k];
+        let (si, sj) = (self.scratch[c.i as usize], self.scratch[c.j as usize]);
+        let rel = sj.pos - si.pos;
+        let ptr = if self.tangential {
+            Some(&self.pointers[k])
+        } else {
+            None
+        };
+        let model = &self.models[c.model as usize];
+        self.dissipated.breaking += face::energy_at_break(model, rel, [si.rot, sj.rot], ptr);
+        // Event correction: the last step carried the pair beyond the
+        // break overlap under the JKR force F of the last evaluation,
+        // of which the kinetic estimate holds the leapfrog's half
+        // F (d_now - d_last) / 2, while the ledger swaps U_n(last)
+        // for U_n(break) booked as dissipated. An extra normal force
+        // over this step does the work that keeps the ledger level.
+        let excess = c.last.break_excess(model, c_dist(rel));
+        let f_c = model.jkr.pull_off_force;
+        self.event_correction(c.i, Partner::Grain(c.j), -excess, f_c);
+        self.broken.push(BrokenContact {
+            i: c.i,
+            j: c.j,
+            time: self.time,
+        });
+        if let Some(nb) = &mut self.neighbours {
+            // the pair is within the pull-off gap: it may touch again
+            nb.pairs.push((c.i, c.j));
+        }
+        self.remove_contact(k);
+    }
+
+    /// The poses of contact `c` in the gathered state (`dt`: the interval
+    /// of the damping dissipation).
+    #[inline]
+    fn poses(&self, c: &Contact, dt: f64) -> face::Args {
+        let (si, sj) = (&self.scratch[c.i as usize], &self.scratch[c.j as usize]);
+        face::Args {
+            rel: sj.pos - si.pos,
+            vrel: sj.vel - si.vel,
+            rot: [si.rot, sj.rot],
+            dt,
+            root: c.last.root,
+        }
+    }
+
+    /// Evaluates contacts k to k + [`face::LANES`] - 1 in one batch if they
+    /// are of one model that goes in lanes ([`face::evaluate_lanes`]), each
+    /// lane not done on its own ([`Adhesion::evaluate_contact`]), and
+    /// accumulates their forces in order; returns how many were evaluated
+    /// and whether the next one broke (then nothing after it was), `None`
+    /// if they do not go in a batch.
+    #[inline]
+    fn evaluate_lanes(
+        &mut self,
+        k: usize,
+        dt: f64,
+        stored: &mut Stored,
+        (poses, batch): &mut (face::Lanes, face::Batch),
+    ) -> Option<(usize, bool)> {
+        let cs: [Contact; face::LANES] = std::array::from_fn(|l| self.contacts[k + l]);
+        let model = &self.models[cs[0].model as usize];
+        if cs.iter().any(|c| c.model != cs[0].model) || !face::lanes_apply(model) {
+            return None;
+        }
+        for (l, c) in cs.iter().enumerate() {
+            let (si, sj) = (&self.scratch[c.i as usize], &self.scratch[c.j as usize]);
+            let rel = sj.pos - si.pos;
+            poses.set(l, rel, [si.rot, sj.rot], &self.pointers[k + l], c.last.root);
+        }
+        face::evaluate_lanes(model, poses, batch);
+        for (l, c) in cs.into_iter().enumerate() {
+            if face::lane_done(batch, l) {
+                // no slip: only the stored energies to book
+                let (o, distance) = face::lane(batch, l);
+                self.accumulate(k + l, &c, &o, distance);
+                add_stored(stored, &o);
+            } else if !self.evaluate_contact(k + l, c, dt, stored) {
+                return Some((l, true));
+            }
+        }
+        Some((face::LANES, false))
+    }
+
     /// Evaluates contact k and accumulates its forces; false if it broke.
     #[inline]
     fn evaluate_contact(&mut self, k: usize, c: Contact, dt: f64, stored: &mut Stored) -> bool {
-        let (si, sj) = (&self.scratch[c.i as usize], &self.scratch[c.j as usize]);
-        let rel = sj.pos - si.pos;
-        let vrel = sj.vel - si.vel;
+        let poses = self.poses(&c, dt);
         let ptr = if self.tangential {
             Some(&mut self.pointers[k])
         } else {
             None
         };
         let model = &self.models[c.model as usize];
-        let poses = face::Args {
-            rel,
-            vrel,
-            rot: [si.rot, sj.rot],
-            dt,
-            root: c.last.root,
-        };
         let Some(o) = face::evaluate(model, &poses, ptr) else {
             return false;
         };
-        let f = face::force_j(&o);
+        self.accumulate(k, &c, &o, c_dist(poses.rel));
+        self.book_output(&o, stored, &c, poses.vrel);
+        true
+    }
+
+    /// Adds the forces and torques of contact k's evaluation `o` (at centre
+    /// distance `distance`) to its grains, and keeps what the next
+    /// evaluation needs.
+    #[inline(always)]
+    fn accumulate(&mut self, k: usize, c: &Contact, o: &face::Output, distance: f64) {
+        let f = face::force_j(o);
         face::sub_add(&mut self.forces[c.i as usize], f, o.torque_i);
         face::add(&mut self.forces[c.j as usize], f, o.torque_j);
-        self.contacts[k].last.record(&o, c_dist(rel));
-        let (wi, wj) = (si.spin, sj.spin);
-        self.book(&o, stored, |j| face::power(j, vrel, wi, wj));
-        true
+        self.contacts[k].last.record(o, distance);
+    }
+
+    /// Books contact `c`'s evaluation `o` (relative velocity `vrel`).
+    #[inline(always)]
+    fn book_output(&mut self, o: &face::Output, stored: &mut Stored, c: &Contact, vrel: Vector) {
+        let (wi, wj) = (
+            self.scratch[c.i as usize].spin,
+            self.scratch[c.j as usize].spin,
+        );
+        self.book(o, stored, |j| face::power(j, vrel, wi, wj));
     }
 
     /// Whether grains a and b touch or overlap (delta >= 0) in the gathered state.
@@ -316,18 +406,26 @@ impl Adhesion {
         stored: &mut Stored,
         power: impl Fn(&face::Jump) -> f64,
     ) {
-        stored.normal += o.normal_energy;
-        stored.rolling += o.rolling_energy;
-        stored.sliding += o.sliding_energy;
+        add_stored(stored, o);
         let h = 0.5 * self.last_dt_prev;
         let shadow = |jump: &Option<face::Jump>| jump.as_ref().map_or(0.0, |j| h * power(j));
         self.dissipated.rolling += o.rolling_dissipated - shadow(&o.rolling_slip_jump);
         self.dissipated.sliding += o.sliding_dissipated - shadow(&o.sliding_slip_jump);
         self.dissipated.damping += o.damping_dissipated;
         if face::DIM == 3 {
-            stored.twisting += o.twisting_energy;
             self.dissipated.twisting += o.twisting_dissipated - shadow(&o.twisting_slip_jump);
         }
+    }
+}
+
+/// Adds the stored energies of the evaluation `o` to `stored`.
+#[inline(always)]
+fn add_stored(stored: &mut Stored, o: &face::Output) {
+    stored.normal += o.normal_energy;
+    stored.rolling += o.rolling_energy;
+    stored.sliding += o.sliding_energy;
+    if face::DIM == 3 {
+        stored.twisting += o.twisting_energy;
     }
 }
 
