@@ -350,6 +350,10 @@ mod tests {
                 }
                 let mut batch = SpatialBatch::default();
                 m.evaluate_spatial_lanes(&poses, &mut batch);
+                // the code for processors without AVX2 gives the same bits
+                let mut plain = SpatialBatch::default();
+                lanes(&m, &poses, &mut plain);
+                assert_eq!(format!("{plain:?}"), format!("{batch:?}"));
                 for (l, (rel, qi, qj, frames, root)) in args.into_iter().enumerate() {
                     total += 1;
                     let mut p = frames;
