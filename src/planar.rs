@@ -236,6 +236,11 @@ pub mod face {
     pub fn lane(_: &Batch, _: usize) -> (Output, f64) {
         (Output::default(), 0.0)
     }
+    /// Not called in 2D (no lane is done): no pointers.
+    #[inline]
+    pub fn slipped_frames(_: &Batch, _: usize) -> Option<Ptrs> {
+        None
+    }
     /// The contact at the poses of `a`, applying its slips to `p`.
     #[inline]
     pub fn evaluate(m: &PairModel, a: &Args, p: Option<&mut Ptrs>) -> Option<Output> {

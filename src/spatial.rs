@@ -277,6 +277,11 @@ pub mod face {
     pub fn lane(b: &Batch, l: usize) -> (Output, f64) {
         b.lane(l)
     }
+    /// Lane `l`'s new pointers, if it slipped.
+    #[inline]
+    pub fn slipped_frames(b: &Batch, l: usize) -> Option<Ptrs> {
+        b.slipped_frames(l)
+    }
     /// Force on j of an output.
     #[inline]
     pub fn force_j(o: &Output) -> Vector {

@@ -425,14 +425,20 @@ pub struct ForceJump<V = [f64; 2], A = f64> {
 #[inline]
 pub fn rotation_by(phi: f64) -> [f64; 2] {
     if phi.abs() <= 1e-3 {
-        let p2 = phi * phi;
-        [
-            1.0 - 0.5 * p2 * (1.0 - p2 / 12.0),
-            phi * (1.0 - p2 / 6.0 * (1.0 - 0.05 * p2)),
-        ]
+        rotation_by_series(phi)
     } else {
         [phi.cos(), phi.sin()]
     }
+}
+
+/// [`rotation_by`]'s series, for |phi| <= 1e-3.
+#[inline(always)]
+fn rotation_by_series(phi: f64) -> [f64; 2] {
+    let p2 = phi * phi;
+    [
+        1.0 - 0.5 * p2 * (1.0 - p2 / 12.0),
+        phi * (1.0 - p2 / 6.0 * (1.0 - 0.05 * p2)),
+    ]
 }
 
 /// The angle atan2(s, c), by series when it is small (|s/c| <= 1e-3, c > 0;

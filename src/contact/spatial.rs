@@ -428,7 +428,7 @@ impl PairModel {
 
     /// [`PairModel::spatial_forces`] at pointers `ui`, `uj` and twist `tw`
     /// (phi and dphi/dtheta_j, `None` without the twisting spring).
-    #[inline]
+    #[inline(always)]
     fn springs_at(
         &self,
         [ui, uj]: [DVec3; 2],
@@ -466,7 +466,7 @@ impl PairModel {
 
     /// The change of the generalized forces from `a` to `b` at x = a/a0
     /// (y = x^(1/2)), the normal part from dU/dx, in the world frame.
-    #[inline]
+    #[inline(always)]
     pub(super) fn spatial_jump(
         &self,
         a: &Springs,

@@ -142,10 +142,17 @@ impl Adhesion {
         face::evaluate_lanes(model, poses, batch);
         for (l, c) in cs.into_iter().enumerate() {
             if face::lane_done(batch, l) {
-                // no slip: only the stored energies to book
                 let (o, distance) = face::lane(batch, l);
-                self.accumulate(k + l, &c, &o, distance);
-                add_stored(stored, &o);
+                if let Some(frames) = face::slipped_frames(batch, l) {
+                    self.pointers[k + l] = frames;
+                    self.accumulate(k + l, &c, &o, distance);
+                    let vrel = self.scratch[c.j as usize].vel - self.scratch[c.i as usize].vel;
+                    self.book_output(&o, stored, &c, vrel);
+                } else {
+                    // no slip: only the stored energies to book
+                    self.accumulate(k + l, &c, &o, distance);
+                    add_stored(stored, &o);
+                }
             } else if !self.evaluate_contact(k + l, c, dt, stored) {
                 return Some((l, true));
             }

@@ -20,7 +20,9 @@ use crate::contact::normal::{
     energy_ratio_xy, force_ratio_xy, newton_converged, newton_correction, newton_slope,
     HALF_INV_CBRT6,
 };
-use crate::contact::{PairModel, PairOutput};
+use crate::contact::{
+    roll_split, rotation_by_series, small_angle_series, ForceJump, PairModel, PairOutput,
+};
 use glam::{DQuat, DVec3};
 
 /// Contacts per batch.
@@ -77,6 +79,16 @@ impl SpatialLanes {
 #[derive(Clone, Copy, Debug, Default)]
 pub struct SpatialBatch {
     done: [bool; LANES],
+    /// Lanes that slipped in rolling (only from the pass with the slip).
+    slipped: [bool; LANES],
+    /// Whether a lane's rolling is beyond its limit (the slip pass is due).
+    rolls: bool,
+    jump_force_j: [Lane; 3],
+    jump_torque_i: [Lane; 3],
+    jump_torque_j: [Lane; 3],
+    rolling_dissipated: Lane,
+    frame_i: [Lane; 4],
+    frame_j: [Lane; 4],
     force_j: [Lane; 3],
     torque_i: [Lane; 3],
     torque_j: [Lane; 3],
@@ -98,12 +110,32 @@ impl SpatialBatch {
         self.done[l]
     }
 
-    /// Lane `l`'s output, as [`PairModel::evaluate_spatial`] gives it (no
-    /// slip, no dissipation), and its centre distance.
+    /// Lane `l`'s frames after its rolling slip, if it slipped.
+    #[inline(always)]
+    pub fn slipped_frames(&self, l: usize) -> Option<SpatialPointers> {
+        self.slipped[l].then(|| SpatialPointers {
+            frame_i: quat(&self.frame_i, l),
+            frame_j: quat(&self.frame_j, l),
+        })
+    }
+
+    /// Lane `l`'s output, as [`PairModel::evaluate_spatial`] gives it, and
+    /// its centre distance.
     #[inline(always)]
     pub fn lane(&self, l: usize) -> (SpatialOutput, f64) {
         let v = |a: &[Lane; 3]| DVec3::new(a[0][l], a[1][l], a[2][l]);
+        let slipped = self.slipped[l];
         let out = PairOutput {
+            rolling_slip_jump: slipped.then(|| ForceJump {
+                force_j: v(&self.jump_force_j),
+                torque_i: v(&self.jump_torque_i),
+                torque_j: v(&self.jump_torque_j),
+            }),
+            rolling_dissipated: if slipped {
+                self.rolling_dissipated[l]
+            } else {
+                0.0
+            },
             force_j: v(&self.force_j),
             torque_i: v(&self.torque_i),
             torque_j: v(&self.torque_j),
@@ -140,19 +172,29 @@ impl PairModel {
         #[cfg(target_arch = "x86_64")]
         if std::is_x86_feature_detected!("avx2") {
             // SAFETY: the processor has AVX2 (tested just above).
-            unsafe { lanes_avx2(self, poses, out) };
+            unsafe { passes_avx2(self, poses, out) };
             return;
         }
-        lanes(self, poses, out);
+        passes(self, poses, out);
     }
 }
 
-/// [`lanes`] compiled for AVX2 (four f64 per instruction; no FMA, so the
+/// [`passes`] compiled for AVX2 (four f64 per instruction; no FMA, so the
 /// same bits as without).
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
-unsafe fn lanes_avx2(m: &PairModel, poses: &SpatialLanes, out: &mut SpatialBatch) {
-    lanes(m, poses, out)
+unsafe fn passes_avx2(m: &PairModel, poses: &SpatialLanes, out: &mut SpatialBatch) {
+    passes(m, poses, out)
+}
+
+/// The lanes without the rolling slip, and again with it if a lane rolled
+/// beyond its limit (a lane that does not slip gives the same in both).
+#[inline(always)]
+fn passes(m: &PairModel, poses: &SpatialLanes, out: &mut SpatialBatch) {
+    lanes::<false>(m, poses, out);
+    if out.rolls {
+        lanes::<true>(m, poses, out);
+    }
 }
 
 /// The quaternion of lane `l`.
@@ -169,17 +211,29 @@ fn put(a: &mut [Lane; 3], l: usize, v: DVec3) {
     a[2][l] = v.z;
 }
 
-/// The lanes, each the no-slip path of [`PairModel::evaluate_spatial`]
-/// written without branches, its tests gathered in `done`. A test negated
-/// here is the condition of a branch there, NaN included (a NaN takes the
-/// no-slip path in both).
+/// Stores `q` in lane `l`.
+#[inline(always)]
+fn put4(a: &mut [Lane; 4], l: usize, q: DQuat) {
+    a[0][l] = q.x;
+    a[1][l] = q.y;
+    a[2][l] = q.z;
+    a[3][l] = q.w;
+}
+
+/// The lanes, each [`PairModel::evaluate_spatial`] written without
+/// branches, its tests gathered in `done`: the path without slip, and with
+/// `ROLL_SLIP` the rolling slip too where a lane rolled beyond its limit. A
+/// test negated here is the condition of a branch there, NaN included (a
+/// NaN takes the no-slip path in both).
 #[allow(clippy::neg_cmp_op_on_partial_ord)]
 #[inline(always)]
-fn lanes(m: &PairModel, poses: &SpatialLanes, out: &mut SpatialBatch) {
+fn lanes<const ROLL_SLIP: bool>(m: &PairModel, poses: &SpatialLanes, out: &mut SpatialBatch) {
     let (Some(rl), Some(sl), Some(tw)) = (&m.rolling, &m.sliding, &m.twisting) else {
         out.done = [false; LANES];
+        out.rolls = false;
         return;
     };
+    let mut rolls = false;
     let jkr = &m.jkr;
     let (ri, rj, r) = (m.radius_i, m.radius_j, m.reduced_radius);
     for l in 0..LANES {
@@ -209,16 +263,73 @@ fn lanes(m: &PairModel, poses: &SpatialLanes, out: &mut SpatialBatch) {
         let f_jkr = jkr.pull_off_force * force_ratio_xy(x, y);
         let normal_energy = jkr.pull_off_force * jkr.critical_displacement * energy_ratio_xy(x, y);
 
-        let gi = quat(&poses.rot_i, l) * quat(&poses.frame_i, l);
-        let gj = quat(&poses.rot_j, l) * quat(&poses.frame_j, l);
-        let (ui, uj) = (x_axis(gi), x_axis(gj));
+        let (rot_i, rot_j) = (quat(&poses.rot_i, l), quat(&poses.rot_j, l));
+        let mut gi = rot_i * quat(&poses.frame_i, l);
+        let mut gj = rot_j * quat(&poses.frame_j, l);
+        let (mut ui, mut uj) = (x_axis(gi), x_axis(gj));
         let mut dudx = 0.0;
         let (mut torque_i, mut torque_j) = (DVec3::ZERO, DVec3::ZERO);
 
         // rolling
         let (kr, dkr) = rl.stiffness_at_xy(x, y);
-        let h = 0.25 * (ui - uj).length_squared();
-        done &= !(h > m.critical_roll_versine);
+        let mut h = 0.25 * (ui - uj).length_squared();
+        let roll_slip = h > m.critical_roll_versine;
+        rolls |= roll_slip;
+        if ROLL_SLIP {
+            // both frames turned about e = u_i x u_j / |.|, as evaluate_spatial
+            let e = ui.cross(uj);
+            let sb = e.length();
+            let axis = e / sb;
+            let cb = ui.dot(uj);
+            let [cc, sc] = m.critical_roll_rotation;
+            let (es, ec) = (sb * cc - cb * sc, cb * cc + sb * sc);
+            let delta_b = -small_angle_series(es / ec);
+            let (ai, aj) = roll_split(delta_b, ri * ui.dot(n), rj * uj.dot(n));
+            let sliding_at = |ui: DVec3, uj: DVec3| {
+                0.5 * sl.stiffness_at(x).0 * tangential_part(ri * ui + rj * uj, n).length_squared()
+            };
+            let s_before = sliding_at(ui, uj);
+            let u_before = 2.0 * kr * r * r * h;
+            let before_twist = TwistTerms::of(gi, gj, ui);
+            let (before_series, before_half) = half_twist_series(before_twist.s, before_twist.w);
+            let before_tw = (2.0 * before_half, before_twist.gradient(ui));
+            let before = m.springs_at([ui, uj], Some(before_tw), (n, d), [x, y]);
+            let (ha, hb) = (0.5 * ai, 0.5 * aj);
+            let ([ca, sa], [cb2, sb2]) = (rotation_by_series(ha), rotation_by_series(hb));
+            let qa = DQuat::from_xyzw(axis.x * sa, axis.y * sa, axis.z * sa, ca);
+            let qb = DQuat::from_xyzw(axis.x * sb2, axis.y * sb2, axis.z * sb2, cb2);
+            let (gi2, gj2, ui2, uj2) = (qa * gi, qb * gj, qa * ui, qb * uj);
+            let after_twist = TwistTerms::of(gi2, gj2, ui2);
+            let after_half = half_twist_series(after_twist.s, after_twist.w).1;
+            let after_tw = (2.0 * after_half, after_twist.gradient(ui2));
+            let after = m.springs_at([ui2, uj2], Some(after_tw), (n, d), [x, y]);
+            let jump = m.spatial_jump(&before, &after, n, [x, y]);
+            let h2 = 0.25 * (ui2 - uj2).length_squared();
+            let mut dissipated = 0.0;
+            dissipated += u_before - 2.0 * kr * r * r * h2 + s_before - sliding_at(ui2, uj2);
+            // where evaluate_spatial takes another branch: no lanes
+            let slip_here = (sb > 0.0)
+                & (ec > 0.0)
+                & (es.abs() <= 1e-3 * ec)
+                & !(before_twist.den < 1e-30)
+                & before_series
+                & (ha.abs() <= 1e-3)
+                & (hb.abs() <= 1e-3);
+            done &= !roll_slip | slip_here;
+            if roll_slip {
+                (gi, gj, ui, uj, h) = (gi2, gj2, ui2, uj2, h2);
+            }
+            out.slipped[l] = roll_slip;
+            put(&mut out.jump_force_j, l, jump.force_j);
+            put(&mut out.jump_torque_i, l, jump.torque_i);
+            put(&mut out.jump_torque_j, l, jump.torque_j);
+            out.rolling_dissipated[l] = dissipated;
+            put4(&mut out.frame_i, l, (rot_i.conjugate() * gi).normalize());
+            put4(&mut out.frame_j, l, (rot_j.conjugate() * gj).normalize());
+        } else {
+            done &= !roll_slip;
+            out.slipped[l] = false;
+        }
         let rolling_energy = 2.0 * kr * r * r * h;
         dudx += 2.0 * dkr * r * r * h;
         let mr = ui.cross(uj) * (kr * r * r);
@@ -271,6 +382,7 @@ fn lanes(m: &PairModel, poses: &SpatialLanes, out: &mut SpatialBatch) {
         out.sliding_energy[l] = sliding_energy;
         out.twisting_energy[l] = twisting_energy;
     }
+    out.rolls = rolls;
 }
 
 #[cfg(test)]
@@ -302,6 +414,7 @@ mod tests {
     fn done_lanes_are_the_scalar_kernel() {
         let mut rng = rand::rngs::StdRng::seed_from_u64(12);
         let (mut done, mut slipped, mut total) = (0, 0, 0);
+        let (mut rolled_total, mut rolled_done) = (0, 0);
         for (name, ri, rj, rule) in [
             ("ice", 1.0, 1.0, PullOff::Force),
             ("ice", 1.0, 0.5, PullOff::Displacement),
@@ -352,32 +465,50 @@ mod tests {
                 m.evaluate_spatial_lanes(&poses, &mut batch);
                 // the code for processors without AVX2 gives the same bits
                 let mut plain = SpatialBatch::default();
-                lanes(&m, &poses, &mut plain);
+                passes(&m, &poses, &mut plain);
                 assert_eq!(format!("{plain:?}"), format!("{batch:?}"));
                 for (l, (rel, qi, qj, frames, root)) in args.into_iter().enumerate() {
                     total += 1;
                     let mut p = frames;
                     let o = m.evaluate_spatial(rel, DVec3::ZERO, qi, qj, Some(&mut p), 1e-12, root);
-                    let slip = o.as_ref().is_none_or(|o| {
-                        o.rolling_slip_jump.is_some()
-                            || o.sliding_slip_jump.is_some()
-                            || o.twisting_slip_jump.is_some()
+                    let rolled = o.as_ref().is_some_and(|o| o.rolling_slip_jump.is_some());
+                    let other = o.as_ref().is_none_or(|o| {
+                        o.sliding_slip_jump.is_some() || o.twisting_slip_jump.is_some()
                     });
-                    if slip {
+                    if rolled {
+                        rolled_total += 1;
+                    }
+                    if other {
                         slipped += 1;
                     }
                     if !batch.done(l) {
                         continue;
                     }
                     done += 1;
-                    assert!(!slip, "lane {l} done where the kernel slips or breaks");
-                    assert_eq!(p, frames);
+                    assert!(
+                        !other,
+                        "lane {l} done where the kernel slides, twists or breaks"
+                    );
+                    if rolled {
+                        rolled_done += 1;
+                        assert_eq!(batch.slipped_frames(l), Some(p));
+                    } else {
+                        assert_eq!((p, batch.slipped_frames(l)), (frames, None));
+                    }
                     let (lane, d) = batch.lane(l);
                     let o = o.unwrap();
                     assert_eq!(d.to_bits(), rel.length().to_bits());
                     assert_eq!(format!("{lane:?}"), format!("{o:?}"));
                     let bits = |o: &SpatialOutput| {
-                        let v = [o.force_j, o.torque_i, o.torque_j];
+                        let jump = o.rolling_slip_jump.unwrap_or_default();
+                        let v = [
+                            o.force_j,
+                            o.torque_i,
+                            o.torque_j,
+                            jump.force_j,
+                            jump.torque_i,
+                            jump.torque_j,
+                        ];
                         let s = [
                             o.normal_force,
                             o.delta,
@@ -387,6 +518,7 @@ mod tests {
                             o.rolling_energy,
                             o.sliding_energy,
                             o.twisting_energy,
+                            o.rolling_dissipated,
                         ];
                         let mut b: Vec<u64> = v
                             .iter()
@@ -400,10 +532,15 @@ mod tests {
                 }
             }
         }
-        // every kind of lane was seen: done, slipping or breaking, and the rest
+        // every kind of lane was seen: done without and with a rolling slip,
+        // sliding, twisting or breaking, and the rest
         assert!(
             done > total / 4 && slipped > total / 10,
             "{done} done, {slipped} slipped of {total}"
+        );
+        assert!(
+            rolled_done > 100,
+            "{rolled_done} of {rolled_total} rolling slips done"
         );
         assert!(
             done + slipped < total,
