@@ -3,7 +3,7 @@
 //!
 //! ```sh
 //! bash bench/lammps/install.sh                                  # once: target/lammps-venv
-//! nice -n 10 cargo run --release --example lammps_bench -- 1000 10000
+//! nice -n 10 cargo run --release --example lammps_bench -- 1000 10000 [--rounds 5]
 //! ```
 //!
 //! For each N: coag's 3D BPCA (ice, r = 1e-5 cm, seed 1, at delta0 and at
@@ -11,8 +11,9 @@
 //! `out/lammps/coag_bpca_N.xyz`; coag ([`coag_run`], in a child process of
 //! its own) and LAMMPS with `twisting marshall` (the issue's choice) and
 //! `twisting sds` (coag's twisting spring; the 2x target is judged against
-//! it) time it at coag's automatic step, three rounds alternating so that
-//! both see the same machine load, and the medians are printed: CPU seconds
+//! it) time it at coag's automatic step, five rounds (`--rounds R`) alternating so
+//! that both see the same machine load, and the medians are printed (and
+//! the median and range of the ratio within each round): CPU seconds
 //! per step, ns per grain-step, bytes per grain, the ratio LAMMPS / coag,
 //! and rapier's own share of coag's memory. Without the LAMMPS venv the
 //! example stops with a message saying how to make it.
@@ -48,7 +49,8 @@ fn steps_for(n: usize) -> usize {
     }
 }
 
-const ROUNDS: usize = 3;
+/// Rounds of both codes unless `--rounds R` says otherwise.
+const ROUNDS: usize = 5;
 
 /// One timed run of either code.
 #[derive(Clone, Copy, Debug)]
@@ -419,23 +421,45 @@ fn print_row(name: &str, r: &Run) {
     );
 }
 
-fn bench(py: &Path, n: usize) -> Result<(), String> {
+/// The median of `v` (not empty).
+fn median_of(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+fn bench(py: &Path, n: usize, rounds: usize) -> Result<(), String> {
     let dir = repo().join("out/lammps");
     std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
     let xyz = dir.join(format!("coag_bpca_{n}.xyz"));
     write_aggregate(n, &xyz)?;
     let steps = steps_for(n);
     let (mut coag, mut marshall, mut sds) = (Vec::new(), Vec::new(), Vec::new());
-    for round in 0..ROUNDS {
+    for round in 0..rounds {
         eprintln!("N = {n}, round {}", round + 1);
         // coag first: LAMMPS then runs at coag's step
         let c = coag_run(&xyz, steps)?;
-        marshall.push(lammps_run(py, &xyz, steps, Some(c.dt), "marshall")?);
-        sds.push(lammps_run(py, &xyz, steps, Some(c.dt), "sds")?);
+        let m = lammps_run(py, &xyz, steps, Some(c.dt), "marshall")?;
+        let s = lammps_run(py, &xyz, steps, Some(c.dt), "sds")?;
+        eprintln!(
+            "  LAMMPS: {:.1} (marshall), {:.1} (sds) ns per grain-step; sds / coag {:.2}",
+            m.s_per_step / m.grains * 1e9,
+            s.s_per_step / s.grains * 1e9,
+            s.s_per_step / c.s_per_step
+        );
         coag.push(c);
+        marshall.push(m);
+        sds.push(s);
     }
+    // the ratio within each round (both codes under the same load), beside
+    // the ratio of the medians
+    let paired: Vec<f64> = (0..rounds)
+        .map(|k| sds[k].s_per_step / coag[k].s_per_step)
+        .collect();
+    let (lo, hi) = paired.iter().fold((f64::INFINITY, 0.0_f64), |(lo, hi), r| {
+        (lo.min(*r), hi.max(*r))
+    });
     println!(
-        "N = {n} ({}, {steps} steps, median of {ROUNDS} rounds, CPU time)",
+        "N = {n} ({}, {steps} steps, median of {rounds} rounds, CPU time)",
         xyz.display()
     );
     let (c, m, s) = (median(coag), median(marshall), median(sds));
@@ -454,6 +478,10 @@ fn bench(py: &Path, n: usize) -> Result<(), String> {
         "  ratio LAMMPS / coag: {:.2} (marshall), {:.2} (sds; the target: at least 2)",
         m.s_per_step / c.s_per_step,
         s.s_per_step / c.s_per_step
+    );
+    println!(
+        "  ratio sds / coag within each round: median {:.2}, from {lo:.2} to {hi:.2}",
+        median_of(paired)
     );
     let r = child(&["--rapier".as_ref(), xyz.as_os_str()])?;
     let share = |key: &str| r.get(key).and_then(Value::as_f64).unwrap_or(f64::NAN);
@@ -493,11 +521,23 @@ fn main() {
         return;
     }
     let mut sizes = Vec::new();
-    for a in &args {
+    let mut rounds = ROUNDS;
+    let mut it = args.iter();
+    while let Some(a) = it.next() {
+        if a == "--rounds" {
+            match it.next().map(|r| r.parse::<usize>()) {
+                Some(Ok(r)) if r >= 1 => rounds = r,
+                _ => {
+                    eprintln!("lammps_bench: --rounds takes a count >= 1");
+                    std::process::exit(2);
+                }
+            }
+            continue;
+        }
         match a.parse::<usize>() {
             Ok(n) if n >= 2 => sizes.push(n),
             _ => {
-                eprintln!("lammps_bench: expected grain counts >= 2, got '{a}'");
+                eprintln!("lammps_bench: expected grain counts >= 2 or --rounds R, got '{a}'");
                 std::process::exit(2);
             }
         }
@@ -505,7 +545,7 @@ fn main() {
     if sizes.is_empty() {
         sizes = vec![1000, 10_000];
     }
-    let result = python().and_then(|py| sizes.iter().try_for_each(|&n| bench(&py, n)));
+    let result = python().and_then(|py| sizes.iter().try_for_each(|&n| bench(&py, n, rounds)));
     if let Err(e) = result {
         eprintln!("lammps_bench: {e}");
         std::process::exit(1);
