@@ -236,6 +236,26 @@ pub mod face {
     pub fn lane(_: &Batch, _: usize) -> (Output, f64) {
         (Output::default(), 0.0)
     }
+    /// Not called in 2D (no lane is done).
+    #[inline]
+    pub fn lane_slipped(_: &Batch, _: usize) -> bool {
+        false
+    }
+    /// Not called in 2D (no lane is done): zero.
+    #[inline]
+    pub fn lane_wrench(_: &Batch, _: usize) -> (Vector, AngVector, AngVector) {
+        (Vector::ZERO, 0.0, 0.0)
+    }
+    /// Not called in 2D (no lane is done): zero.
+    #[inline]
+    pub fn lane_normal(_: &Batch, _: usize) -> [f64; 4] {
+        [0.0; 4]
+    }
+    /// Not called in 2D (no lane is done): zero.
+    #[inline]
+    pub fn lane_energies(_: &Batch, _: usize) -> [f64; 4] {
+        [0.0; 4]
+    }
     /// Not called in 2D (no lane is done): no pointers.
     #[inline]
     pub fn slipped_frames(_: &Batch, _: usize) -> Option<Ptrs> {

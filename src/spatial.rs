@@ -277,6 +277,28 @@ pub mod face {
     pub fn lane(b: &Batch, l: usize) -> (Output, f64) {
         b.lane(l)
     }
+    /// Whether lane `l` slipped (then [`lane`] has its output, else
+    /// [`lane_wrench`], [`lane_normal`] and [`lane_energies`] have all of it).
+    #[inline]
+    pub fn lane_slipped(b: &Batch, l: usize) -> bool {
+        b.slipped(l)
+    }
+    /// Lane `l`'s force on j and torques on i and j.
+    #[inline]
+    pub fn lane_wrench(b: &Batch, l: usize) -> (Vector, AngVector, AngVector) {
+        let [f, ti, tj] = b.wrench(l);
+        (f, ti, tj)
+    }
+    /// Lane `l`'s JKR force, (a/a0)^(1/2), centre distance and normal energy.
+    #[inline]
+    pub fn lane_normal(b: &Batch, l: usize) -> [f64; 4] {
+        b.normal(l)
+    }
+    /// Lane `l`'s stored energies: normal, rolling, sliding, twisting.
+    #[inline]
+    pub fn lane_energies(b: &Batch, l: usize) -> [f64; 4] {
+        b.energies(l)
+    }
     /// Lane `l`'s new pointers, if it slipped.
     #[inline]
     pub fn slipped_frames(b: &Batch, l: usize) -> Option<Ptrs> {

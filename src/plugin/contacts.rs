@@ -23,7 +23,7 @@ impl Adhesion {
         self.forces.resize(self.grains.len(), Default::default());
         let mut stored = Stored::default();
         let far = self.grains.len() >= PREFETCH_GRAINS;
-        let lanes = face::BATCHED && self.tangential;
+        let lanes = face::BATCHED && self.tangential && self.lanes;
         let mut batch = (face::Lanes::default(), face::Batch::default());
         let mut k = 0;
         while k < self.contacts.len() {
@@ -141,18 +141,34 @@ impl Adhesion {
         }
         face::evaluate_lanes(model, poses, batch);
         for (l, c) in cs.into_iter().enumerate() {
-            if face::lane_done(batch, l) {
-                let (o, distance) = face::lane(batch, l);
-                if let Some(frames) = face::slipped_frames(batch, l) {
-                    self.pointers[k + l] = frames;
-                    self.accumulate(k + l, &c, &o, distance);
-                    let vrel = self.scratch[c.j as usize].vel - self.scratch[c.i as usize].vel;
-                    self.book_output(&o, stored, &c, vrel);
-                } else {
-                    // no slip: only the stored energies to book
-                    self.accumulate(k + l, &c, &o, distance);
-                    add_stored(stored, &o);
+            if face::lane_done(batch, l) && !face::lane_slipped(batch, l) {
+                // no slip: the forces, the record and the stored energies,
+                // as accumulate and book
+                let (f, ti, tj) = face::lane_wrench(batch, l);
+                face::sub_add(&mut self.forces[c.i as usize], f, ti);
+                face::add(&mut self.forces[c.j as usize], f, tj);
+                let [force, root, distance, energy] = face::lane_normal(batch, l);
+                self.contacts[k + l].last = LastEval {
+                    force,
+                    distance,
+                    energy,
+                    root,
+                };
+                let [normal, rolling, sliding, twisting] = face::lane_energies(batch, l);
+                stored.normal += normal;
+                stored.rolling += rolling;
+                stored.sliding += sliding;
+                if face::DIM == 3 {
+                    stored.twisting += twisting;
                 }
+            } else if let Some(frames) =
+                face::slipped_frames(batch, l).filter(|_| face::lane_done(batch, l))
+            {
+                let (o, distance) = face::lane(batch, l);
+                self.pointers[k + l] = frames;
+                self.accumulate(k + l, &c, &o, distance);
+                let vrel = self.scratch[c.j as usize].vel - self.scratch[c.i as usize].vel;
+                self.book_output(&o, stored, &c, vrel);
             } else if !self.evaluate_contact(k + l, c, dt, stored) {
                 return Some((l, true));
             }

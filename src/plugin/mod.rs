@@ -98,6 +98,9 @@ pub struct Adhesion {
     /// Index into `contacts` by grain pair (i < j).
     contact_index: FxHashMap<(GrainId, GrainId), u32>,
     tangential: bool,
+    /// Contacts evaluated four at a time where the dimension has lanes
+    /// ([`Adhesion::set_contact_lanes`]).
+    lanes: bool,
     scratch: Vec<BodyState>,
     forces: Vec<face::Wrench>,
     /// Event corrections asked for in the force evaluation under way.
@@ -189,6 +192,7 @@ impl Adhesion {
         Adhesion {
             units,
             tangential: options.rolling || options.sliding,
+            lanes: true,
             options: scaled,
             materials,
             interface_energy: HashMap::new(),
@@ -265,6 +269,14 @@ impl Adhesion {
 
     pub fn materials(&self) -> &[Material] {
         &self.materials
+    }
+
+    /// Whether contacts of one pair model are evaluated four at a time in
+    /// SIMD lanes (3D; the default) or one at a time: the same bits either
+    /// way (`crate::contact::spatial::SpatialLanes`), for checks and
+    /// benchmarks.
+    pub fn set_contact_lanes(&mut self, on: bool) {
+        self.lanes = on;
     }
 
     pub fn grains(&self) -> &[Grain] {

@@ -110,6 +110,43 @@ impl SpatialBatch {
         self.done[l]
     }
 
+    /// Lane `l`'s force on j and torques on i and j (a lane without slip
+    /// needs no more than these, [`SpatialBatch::normal`] and
+    /// [`SpatialBatch::energies`]).
+    #[inline(always)]
+    pub fn wrench(&self, l: usize) -> [DVec3; 3] {
+        let v = |a: &[Lane; 3]| DVec3::new(a[0][l], a[1][l], a[2][l]);
+        [v(&self.force_j), v(&self.torque_i), v(&self.torque_j)]
+    }
+
+    /// Lane `l`'s JKR force, (a/a0)^(1/2), centre distance and normal energy.
+    #[inline(always)]
+    pub fn normal(&self, l: usize) -> [f64; 4] {
+        [
+            self.normal_force[l],
+            self.radius_root[l],
+            self.distance[l],
+            self.normal_energy[l],
+        ]
+    }
+
+    /// Lane `l`'s stored energies: normal, rolling, sliding, twisting.
+    #[inline(always)]
+    pub fn energies(&self, l: usize) -> [f64; 4] {
+        [
+            self.normal_energy[l],
+            self.rolling_energy[l],
+            self.sliding_energy[l],
+            self.twisting_energy[l],
+        ]
+    }
+
+    /// Whether lane `l` slipped in rolling.
+    #[inline(always)]
+    pub fn slipped(&self, l: usize) -> bool {
+        self.slipped[l]
+    }
+
     /// Lane `l`'s frames after its rolling slip, if it slipped.
     #[inline(always)]
     pub fn slipped_frames(&self, l: usize) -> Option<SpatialPointers> {
