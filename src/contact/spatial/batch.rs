@@ -1,17 +1,20 @@
 //! Four 3D contacts of one pair model evaluated at once, in SIMD lanes.
 //!
 //! The relaxing and slowly moving aggregates that make up most of a run
-//! spend most of their contact evaluations in the common case: no slip, no
-//! break, the warm-started JKR solve converged in two Newton steps, a twist
-//! within the series of [`super::half_twist`]. [`PairModel::evaluate_spatial_lanes`]
-//! evaluates four contacts in that case side by side, as one straight line
-//! of arithmetic that the compiler turns into vector instructions, and
-//! marks each lane done or not; a lane that is not done (any slip, a break,
-//! the closed-form JKR solve, a twist near a half turn or beyond the series)
-//! is left to [`PairModel::evaluate_spatial`]. A done lane gives the same
-//! bits as [`PairModel::evaluate_spatial`]: the same operations in the same
-//! order, without fused multiply-adds (IEEE division and square root are
-//! exact in every lane).
+//! spend most of their contact evaluations in the common case: no slip but
+//! perhaps in rolling, no break, the warm-started JKR solve converged by
+//! Newton, a twist within the series of [`super::half_twist`].
+//! [`PairModel::evaluate_spatial_lanes`] evaluates four contacts in that
+//! case side by side, as one straight line of arithmetic that the compiler
+//! turns into vector instructions, and marks each lane done or not; when a
+//! lane rolls beyond its limit the batch is evaluated again with the
+//! rolling slip. A lane that is not done (a sliding or twisting slip, a
+//! rolling slip beyond the series, a break, the closed-form JKR solve, a
+//! twist near a half turn or beyond the series) is left to
+//! [`PairModel::evaluate_spatial`]. A done lane gives the same bits as
+//! [`PairModel::evaluate_spatial`]: the same operations in the same order,
+//! without fused multiply-adds (IEEE division and square root are exact in
+//! every lane).
 
 use super::{
     half_twist_series, tangential_part, x_axis, SpatialOutput, SpatialPointers, TwistTerms,
