@@ -236,11 +236,6 @@ pub mod face {
     pub fn lane(_: &Batch, _: usize) -> (Output, f64) {
         (Output::default(), 0.0)
     }
-    /// Not called in 2D (no lane is done).
-    #[inline]
-    pub fn lane_slipped(_: &Batch, _: usize) -> bool {
-        false
-    }
     /// Not called in 2D (no lane is done): zero.
     #[inline]
     pub fn lane_wrench(_: &Batch, _: usize) -> (Vector, AngVector, AngVector) {

@@ -277,12 +277,6 @@ pub mod face {
     pub fn lane(b: &Batch, l: usize) -> (Output, f64) {
         b.lane(l)
     }
-    /// Whether lane `l` slipped (then [`lane`] has its output, else
-    /// [`lane_wrench`], [`lane_normal`] and [`lane_energies`] have all of it).
-    #[inline]
-    pub fn lane_slipped(b: &Batch, l: usize) -> bool {
-        b.slipped(l)
-    }
     /// Lane `l`'s force on j and torques on i and j.
     #[inline]
     pub fn lane_wrench(b: &Batch, l: usize) -> (Vector, AngVector, AngVector) {
@@ -299,7 +293,9 @@ pub mod face {
     pub fn lane_energies(b: &Batch, l: usize) -> [f64; 4] {
         b.energies(l)
     }
-    /// Lane `l`'s new pointers, if it slipped.
+    /// Lane `l`'s new pointers, if it is done and slipped (then [`lane`] has
+    /// its output; a done lane without slip has all of it in [`lane_wrench`],
+    /// [`lane_normal`] and [`lane_energies`]).
     #[inline]
     pub fn slipped_frames(b: &Batch, l: usize) -> Option<Ptrs> {
         b.slipped_frames(l)

@@ -141,7 +141,17 @@ impl Adhesion {
         }
         face::evaluate_lanes(model, poses, batch);
         for (l, c) in cs.into_iter().enumerate() {
-            if face::lane_done(batch, l) && !face::lane_slipped(batch, l) {
+            if !face::lane_done(batch, l) {
+                if !self.evaluate_contact(k + l, c, dt, stored) {
+                    return Some((l, true));
+                }
+            } else if let Some(frames) = face::slipped_frames(batch, l) {
+                let (o, distance) = face::lane(batch, l);
+                self.pointers[k + l] = frames;
+                self.accumulate(k + l, &c, &o, distance);
+                let vrel = self.scratch[c.j as usize].vel - self.scratch[c.i as usize].vel;
+                self.book_output(&o, stored, &c, vrel);
+            } else {
                 // no slip: the forces, the record and the stored energies,
                 // as accumulate and book
                 let (f, ti, tj) = face::lane_wrench(batch, l);
@@ -154,23 +164,7 @@ impl Adhesion {
                     energy,
                     root,
                 };
-                let [normal, rolling, sliding, twisting] = face::lane_energies(batch, l);
-                stored.normal += normal;
-                stored.rolling += rolling;
-                stored.sliding += sliding;
-                if face::DIM == 3 {
-                    stored.twisting += twisting;
-                }
-            } else if let Some(frames) =
-                face::slipped_frames(batch, l).filter(|_| face::lane_done(batch, l))
-            {
-                let (o, distance) = face::lane(batch, l);
-                self.pointers[k + l] = frames;
-                self.accumulate(k + l, &c, &o, distance);
-                let vrel = self.scratch[c.j as usize].vel - self.scratch[c.i as usize].vel;
-                self.book_output(&o, stored, &c, vrel);
-            } else if !self.evaluate_contact(k + l, c, dt, stored) {
-                return Some((l, true));
+                add_stored(stored, face::lane_energies(batch, l));
             }
         }
         Some((face::LANES, false))
@@ -429,7 +423,15 @@ impl Adhesion {
         stored: &mut Stored,
         power: impl Fn(&face::Jump) -> f64,
     ) {
-        add_stored(stored, o);
+        add_stored(
+            stored,
+            [
+                o.normal_energy,
+                o.rolling_energy,
+                o.sliding_energy,
+                o.twisting_energy,
+            ],
+        );
         let h = 0.5 * self.last_dt_prev;
         let shadow = |jump: &Option<face::Jump>| jump.as_ref().map_or(0.0, |j| h * power(j));
         self.dissipated.rolling += o.rolling_dissipated - shadow(&o.rolling_slip_jump);
@@ -441,14 +443,15 @@ impl Adhesion {
     }
 }
 
-/// Adds the stored energies of the evaluation `o` to `stored`.
+/// Adds one evaluation's stored energies (normal, rolling, sliding,
+/// twisting; the last only in 3D) to `stored`.
 #[inline(always)]
-fn add_stored(stored: &mut Stored, o: &face::Output) {
-    stored.normal += o.normal_energy;
-    stored.rolling += o.rolling_energy;
-    stored.sliding += o.sliding_energy;
+fn add_stored(stored: &mut Stored, [normal, rolling, sliding, twisting]: [f64; 4]) {
+    stored.normal += normal;
+    stored.rolling += rolling;
+    stored.sliding += sliding;
     if face::DIM == 3 {
-        stored.twisting += o.twisting_energy;
+        stored.twisting += twisting;
     }
 }
 

@@ -82,7 +82,7 @@ impl SpatialLanes {
 #[derive(Clone, Copy, Debug, Default)]
 pub struct SpatialBatch {
     done: [bool; LANES],
-    /// Lanes that slipped in rolling (only from the pass with the slip).
+    /// Lanes done that slipped in rolling (only from the pass with the slip).
     slipped: [bool; LANES],
     /// Whether a lane's rolling is beyond its limit (the slip pass is due).
     rolls: bool,
@@ -113,8 +113,8 @@ impl SpatialBatch {
         self.done[l]
     }
 
-    /// Lane `l`'s force on j and torques on i and j (a lane without slip
-    /// needs no more than these, [`SpatialBatch::normal`] and
+    /// Lane `l`'s force on j and torques on i and j (a done lane without
+    /// slip needs no more than these, [`SpatialBatch::normal`] and
     /// [`SpatialBatch::energies`]).
     #[inline(always)]
     pub fn wrench(&self, l: usize) -> [DVec3; 3] {
@@ -144,13 +144,7 @@ impl SpatialBatch {
         ]
     }
 
-    /// Whether lane `l` slipped in rolling.
-    #[inline(always)]
-    pub fn slipped(&self, l: usize) -> bool {
-        self.slipped[l]
-    }
-
-    /// Lane `l`'s frames after its rolling slip, if it slipped.
+    /// Lane `l`'s frames after its rolling slip, if it is done and slipped.
     #[inline(always)]
     pub fn slipped_frames(&self, l: usize) -> Option<SpatialPointers> {
         self.slipped[l].then(|| SpatialPointers {
@@ -359,7 +353,6 @@ fn lanes<const ROLL_SLIP: bool>(m: &PairModel, poses: &SpatialLanes, out: &mut S
             if roll_slip {
                 (gi, gj, ui, uj, h) = (gi2, gj2, ui2, uj2, h2);
             }
-            out.slipped[l] = roll_slip;
             put(&mut out.jump_force_j, l, jump.force_j);
             put(&mut out.jump_torque_i, l, jump.torque_i);
             put(&mut out.jump_torque_j, l, jump.torque_j);
@@ -368,7 +361,6 @@ fn lanes<const ROLL_SLIP: bool>(m: &PairModel, poses: &SpatialLanes, out: &mut S
             put4(&mut out.frame_j, l, (rot_j.conjugate() * gj).normalize());
         } else {
             done &= !roll_slip;
-            out.slipped[l] = false;
         }
         let rolling_energy = 2.0 * kr * r * r * h;
         dudx += 2.0 * dkr * r * r * h;
@@ -412,6 +404,8 @@ fn lanes<const ROLL_SLIP: bool>(m: &PairModel, poses: &SpatialLanes, out: &mut S
         put(&mut out.torque_i, l, torque_i);
         put(&mut out.torque_j, l, torque_j);
         out.done[l] = done;
+        // a slip counts where the lane is done
+        out.slipped[l] = ROLL_SLIP & roll_slip & done;
         out.delta[l] = delta;
         out.distance[l] = d;
         out.normal_force[l] = f_jkr;
