@@ -256,7 +256,7 @@ pub(super) const PREFETCH_GRAINS: usize = 4000;
 /// Asks the processor to bring `v[k]` (if any) into the cache; no effect
 /// on any result.
 #[inline(always)]
-fn prefetch<T>(v: &[T], k: usize) {
+pub(super) fn prefetch<T>(v: &[T], k: usize) {
     #[cfg(target_arch = "x86_64")]
     if let Some(x) = v.get(k) {
         use std::arch::x86_64::{_mm_prefetch, _MM_HINT_T0};

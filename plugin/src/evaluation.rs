@@ -164,7 +164,7 @@ pub(super) fn add_pair(
 
 /// Books the dissipation of [`dissipation`] in `d` (twisting only in 3D).
 #[inline(always)]
-fn add_dissipated(d: &mut Dissipated, [rolling, sliding, damping, twisting]: [f64; 4]) {
+pub(super) fn add_dissipated(d: &mut Dissipated, [rolling, sliding, damping, twisting]: [f64; 4]) {
     d.rolling += rolling;
     d.sliding += sliding;
     d.damping += damping;

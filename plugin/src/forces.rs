@@ -204,31 +204,22 @@ impl Adhesion {
 }
 
 impl Adhesion {
-    /// Whether every living grain's force and torque are finite: one sum
-    /// (NaN and infinities propagate), or with the grains split among the
-    /// threads each checked.
+    /// Whether every grain's force and torque are finite, with the grains
+    /// split among the threads if many. A removed grain's is zero, so
+    /// checking it too changes no answer, and spares reading the grains.
     fn forces_finite(&self) -> bool {
+        // no early exit: the loop goes in vector instructions
+        let finite = |fs: &[face::Wrench]| {
+            !fs.iter()
+                .flatten()
+                .fold(false, |bad, x| bad | !x.is_finite())
+        };
         if crate::parallel::in_parallel(self.forces.len()) {
             use rayon::prelude::*;
             let chunk = crate::parallel::chunk(self.forces.len());
-            return self
-                .grains
-                .par_chunks(chunk)
-                .zip(self.forces.par_chunks(chunk))
-                .all(|(gs, fs)| {
-                    gs.iter().zip(fs).all(|(g, f)| {
-                        let (force_ok, torque_ok) = face::wrench_finite(f);
-                        !g.alive || (force_ok && torque_ok)
-                    })
-                });
+            return self.forces.par_chunks(chunk).all(finite);
         }
-        let mut sum = 0.0;
-        for (g, f) in self.grains.iter().zip(&self.forces) {
-            if g.alive {
-                sum += face::wrench_sum(f);
-            }
-        }
-        sum.is_finite()
+        finite(&self.forces)
     }
 
     /// Whether a listed unbonded pair may touch: with many, looked for with

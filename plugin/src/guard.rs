@@ -215,8 +215,7 @@ impl Adhesion {
             }
             c
         };
-        let mut grid: std::collections::HashMap<[i64; 3], Vec<GrainId>> =
-            std::collections::HashMap::new();
+        let mut grid: rustc_hash::FxHashMap<[i64; 3], Vec<GrainId>> = Default::default();
         for &g in &alive {
             let p = self.scratch[g as usize].pos;
             grid.entry(cell_of(p)).or_default().push(g);

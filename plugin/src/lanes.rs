@@ -45,19 +45,41 @@ impl PairCtx<'_> {
         c: &mut Contact,
         p: &mut face::Ptrs,
     ) -> Option<PairEval> {
+        match self.lane_eval(batch, l, c, p) {
+            LaneEval::Plain => {
+                let [force, torque_i, torque_j] = batch.wrench(l);
+                Some(PairEval {
+                    force,
+                    torque_i,
+                    torque_j,
+                    stored: batch.energies(l),
+                    dissipated: None,
+                })
+            }
+            LaneEval::Full(e) => e,
+        }
+    }
+
+    /// [`PairCtx::lane`], leaving a lane done without slip in the batch.
+    #[inline(always)]
+    pub(super) fn lane_eval(
+        &self,
+        batch: &SpatialBatch,
+        l: usize,
+        c: &mut Contact,
+        p: &mut face::Ptrs,
+    ) -> LaneEval {
         if !batch.done(l) {
-            return self.evaluate(c, Some(p));
+            return LaneEval::Full(self.evaluate(c, Some(p)));
         }
         if let Some(frames) = batch.slipped_frames(l) {
             let (o, distance) = batch.lane(l);
             *p = frames;
             c.last.record(&o, distance);
             let vrel = self.scratch[c.j as usize].vel - self.scratch[c.i as usize].vel;
-            return Some(self.output(c, &o, vrel));
+            return LaneEval::Full(Some(self.output(c, &o, vrel)));
         }
-        // no slip: the forces, the record and the stored energies, as
-        // `output` gives them, and nothing dissipated
-        let [force, torque_i, torque_j] = batch.wrench(l);
+        // no slip: the record as `output` gives it; nothing dissipated
         let [normal_force, root, distance, energy] = batch.normal(l);
         c.last = LastEval {
             force: normal_force,
@@ -65,14 +87,18 @@ impl PairCtx<'_> {
             energy,
             root,
         };
-        Some(PairEval {
-            force,
-            torque_i,
-            torque_j,
-            stored: batch.energies(l),
-            dissipated: None,
-        })
+        LaneEval::Plain
     }
+}
+
+/// What [`PairCtx::lane_eval`] gives.
+pub(super) enum LaneEval {
+    /// Done without slip: the force and torques are the batch's
+    /// [`SpatialBatch::wrench`], the stored energies its
+    /// [`SpatialBatch::energies`], nothing dissipated.
+    Plain,
+    /// The evaluation (`None`: the contact broke).
+    Full(Option<PairEval>),
 }
 
 impl Adhesion {

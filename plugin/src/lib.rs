@@ -135,7 +135,7 @@ pub struct Adhesion {
     scratch: Vec<BodyState>,
     forces: Vec<face::Wrench>,
     /// The grain pairs' evaluations of a parallel step ([`parallel`]).
-    pair_evals: Vec<Option<evaluation::PairEval>>,
+    pair_records: parallel::PairRecords,
     /// Each grain's grain pairs, for the parallel sum of their forces.
     incidence: parallel::Incidence,
     /// Event corrections asked for in the force evaluation under way.
@@ -218,7 +218,7 @@ impl Adhesion {
             model_index: FxHashMap::default(),
             scratch: Vec::new(),
             forces: Vec::new(),
-            pair_evals: Vec::new(),
+            pair_records: Default::default(),
             incidence: Default::default(),
             corrections: Vec::new(),
             made: 0,

@@ -2,18 +2,24 @@
 //! stepped on rayon's threads (those of the pool the caller runs in), with
 //! the same bits for any number of threads. A pair's evaluation depends on
 //! its own contact only, so the pairs are evaluated in parallel into one
-//! slot each ([`PairEval`]); the slots are then added to the grains and the
-//! ledger in the contacts' order, breaking contacts as the serial loop does
-//! (the last contact takes a broken one's place), so every sum is made in
-//! the order of the serial step. A grain's step depends on that grain only.
+//! slot each ([`PairRecords`]). If none broke, each grain's force is the
+//! sum of its pairs' in the contacts' order ([`Incidence`]), the grains
+//! split among the threads, while one thread adds the energies in the
+//! contacts' order; else the slots are added as the serial loop adds its
+//! evaluations, breaking contacts as it does (the last contact takes a
+//! broken one's place). So every sum is made in the order of the serial
+//! step. A grain's step depends on that grain only.
 //!
 //! Below [`threshold`] contacts (or grains), or on one thread, the step
 //! stays serial: the threads would cost more than they save, and the bits
 //! are the same either way.
 
-use super::contacts::{PREFETCH_AHEAD, PREFETCH_GRAINS};
-use super::evaluation::{add_stored, PairCtx, PairEval};
+use super::contacts::{prefetch, PREFETCH_AHEAD, PREFETCH_GRAINS};
+use super::evaluation::{add_dissipated, add_stored, PairCtx, PairEval};
 use super::{face, Adhesion, Contact, Stored};
+#[cfg(feature = "dim3")]
+use crate::contact::spatial::SpatialBatch;
+use crate::face::{AngVector, Vector};
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
@@ -49,39 +55,160 @@ pub(super) fn in_parallel(n: usize) -> bool {
     n >= threshold() && rayon::current_num_threads() > 1
 }
 
+/// A parallel step's record of its grain pairs' evaluations, one slot per
+/// contact in each buffer: the wrench the per-grain sums read, and the
+/// energies added in the contacts' order. Kept between steps (no
+/// allocation per step).
+#[derive(Default)]
+pub(super) struct PairRecords {
+    wrench: Vec<PairWrench>,
+    /// Stored (normal, rolling, sliding, twisting), then dissipated
+    /// (rolling, sliding, damping, twisting; zeros where nothing is to be
+    /// booked, which adds nothing to the ledger's sums).
+    energy: Vec<[f64; 8]>,
+    /// False where the contact broke.
+    held: Vec<bool>,
+}
+
+/// A grain pair's force on j and torques on i and j.
+#[derive(Clone, Copy, Default)]
+struct PairWrench {
+    force: Vector,
+    torque_i: AngVector,
+    torque_j: AngVector,
+}
+
+/// A chunk of [`PairRecords`]' buffers.
+struct Slots<'a> {
+    wrench: &'a mut [PairWrench],
+    energy: &'a mut [[f64; 8]],
+    held: &'a mut [bool],
+}
+
+impl Slots<'_> {
+    /// Records evaluation `e` (`None`: broke) in slot `k`; whether it held.
+    #[inline(always)]
+    fn put(&mut self, k: usize, e: Option<PairEval>) -> bool {
+        let Some(e) = e else {
+            self.held[k] = false;
+            return false;
+        };
+        self.wrench[k] = PairWrench {
+            force: e.force,
+            torque_i: e.torque_i,
+            torque_j: e.torque_j,
+        };
+        let [a, b, c, d] = e.stored;
+        let [p, q, r, s] = e.dissipated.unwrap_or_default();
+        self.energy[k] = [a, b, c, d, p, q, r, s];
+        self.held[k] = true;
+        true
+    }
+}
+
+#[cfg(feature = "dim3")]
+impl Slots<'_> {
+    /// Records lane `l` of `batch`, done without slip, in slot `k`.
+    #[inline(always)]
+    fn put_plain(&mut self, k: usize, batch: &SpatialBatch, l: usize) -> bool {
+        let [force, torque_i, torque_j] = batch.wrench(l);
+        self.wrench[k] = PairWrench {
+            force,
+            torque_i,
+            torque_j,
+        };
+        let [a, b, c, d] = batch.energies(l);
+        self.energy[k] = [a, b, c, d, 0.0, 0.0, 0.0, 0.0];
+        self.held[k] = true;
+        true
+    }
+}
+
+impl PairRecords {
+    /// Sized for `n` contacts.
+    fn resize(&mut self, n: usize) {
+        // every slot is written before it is read: only new ones need a value
+        self.wrench.resize(n, PairWrench::default());
+        self.energy.resize(n, [0.0; 8]);
+        self.held.resize(n, false);
+    }
+
+    /// Contact k's evaluation as the serial loop adds it.
+    fn eval(&self, k: usize) -> PairEval {
+        let (w, e) = (&self.wrench[k], &self.energy[k]);
+        PairEval {
+            force: w.force,
+            torque_i: w.torque_i,
+            torque_j: w.torque_j,
+            stored: [e[0], e[1], e[2], e[3]],
+            dissipated: Some([e[4], e[5], e[6], e[7]]),
+        }
+    }
+
+    /// Removes slot k, the last taking its place (as the contacts do).
+    fn swap_remove(&mut self, k: usize) {
+        self.wrench.swap_remove(k);
+        self.energy.swap_remove(k);
+        self.held.swap_remove(k);
+    }
+}
+
 impl PairCtx<'_> {
+    /// Prefetches the state of contact k's grains in `cs`, if there is one.
+    #[inline(always)]
+    fn prefetch(&self, cs: &[Contact], k: usize) {
+        if let Some(c) = cs.get(k) {
+            prefetch(self.scratch, c.i as usize);
+            prefetch(self.scratch, c.j as usize);
+        }
+    }
+
     /// Evaluates the contacts `cs` (with their pointers `ps`, if tangential)
-    /// into `out`, in batches of lanes where `lanes` and they go in one;
-    /// whether none broke.
+    /// into `out`, in batches of lanes where `lanes` and they go in one,
+    /// prefetching ahead if `far`; whether none broke.
     fn evaluate_chunk(
         &self,
         cs: &mut [Contact],
         mut ps: Option<&mut [face::Ptrs]>,
-        out: &mut [Option<PairEval>],
-        lanes: bool,
+        mut out: Slots,
+        (lanes, far): (bool, bool),
     ) -> bool {
         #[cfg(feature = "dim3")]
         let mut batch = super::lanes::Lanes::default();
         #[cfg(feature = "dim2")]
         let _ = lanes;
+        let mut held = true;
         let mut k = 0;
         while k < cs.len() {
             #[cfg(feature = "dim3")]
             if let Some(ps) = ps.as_deref_mut().filter(|_| lanes) {
                 use super::lanes::LANES;
                 let end = k + LANES;
+                if far {
+                    for l in 0..LANES {
+                        self.prefetch(cs, k + PREFETCH_AHEAD + l);
+                    }
+                }
                 if end <= cs.len() && self.batch(&cs[k..end], &ps[k..end], &mut batch) {
                     for l in 0..LANES {
-                        out[k + l] = self.lane(&batch.1, l, &mut cs[k + l], &mut ps[k + l]);
+                        let (c, p) = (&mut cs[k + l], &mut ps[k + l]);
+                        held &= match self.lane_eval(&batch.1, l, c, p) {
+                            super::lanes::LaneEval::Plain => out.put_plain(k + l, &batch.1, l),
+                            super::lanes::LaneEval::Full(e) => out.put(k + l, e),
+                        };
                     }
                     k = end;
                     continue;
                 }
             }
-            out[k] = self.evaluate(&mut cs[k], ps.as_deref_mut().map(|p| &mut p[k]));
+            if far {
+                self.prefetch(cs, k + PREFETCH_AHEAD);
+            }
+            let e = self.evaluate(&mut cs[k], ps.as_deref_mut().map(|p| &mut p[k]));
+            held &= out.put(k, e);
             k += 1;
         }
-        out.iter().all(Option::is_some)
+        held
     }
 }
 
@@ -89,42 +216,57 @@ impl Adhesion {
     /// [`Adhesion::evaluate_contacts`]'s loop with the evaluations made in
     /// parallel, then added in order (see the module docs).
     pub(super) fn evaluate_pairs_in_parallel(&mut self, dt: f64, stored: &mut Stored) {
-        let mut evals = std::mem::take(&mut self.pair_evals);
-        // every slot is written below: only new ones need a value
-        evals.resize(self.pairs.len(), None);
+        let mut rec = std::mem::take(&mut self.pair_records);
+        rec.resize(self.pairs.len());
         let ctx = PairCtx {
             scratch: &self.scratch,
             models: &self.models,
             dt,
             half_prev: 0.5 * self.clock.dt_prev,
         };
-        let chunk = chunk(evals.len());
+        let chunk = chunk(self.pairs.len());
+        let far = self.grains.len() >= PREFETCH_GRAINS;
         let all_held = {
             let list = self.pairs.list.par_chunks_mut(chunk);
-            let out = evals.par_chunks_mut(chunk);
+            let out = rec
+                .wrench
+                .par_chunks_mut(chunk)
+                .zip(rec.energy.par_chunks_mut(chunk))
+                .zip(rec.held.par_chunks_mut(chunk))
+                .map(|((wrench, energy), held)| Slots {
+                    wrench,
+                    energy,
+                    held,
+                });
             if self.tangential {
                 let lanes = self.lanes;
                 let ps = self.pairs.pointers.par_chunks_mut(chunk);
                 list.zip(ps)
                     .zip(out)
-                    .map(|((cs, ps), out)| ctx.evaluate_chunk(cs, Some(ps), out, lanes))
+                    .map(|((cs, ps), out)| ctx.evaluate_chunk(cs, Some(ps), out, (lanes, far)))
                     .reduce(|| true, |a, b| a && b)
             } else {
                 list.zip(out)
-                    .map(|(cs, out)| ctx.evaluate_chunk(cs, None, out, false))
+                    .map(|(cs, out)| ctx.evaluate_chunk(cs, None, out, (false, far)))
                     .reduce(|| true, |a, b| a && b)
             }
         };
         if all_held {
-            // no contact broke: the serial loop's order is the contacts'
-            self.sum_pair_forces(&evals);
-            for e in evals.iter().flatten() {
-                add_stored(stored, e.stored);
-                if let Some(d) = e.dissipated {
-                    self.add_dissipated(d);
-                }
-            }
-            self.pair_evals = evals;
+            // no contact broke: the serial loop's order is the contacts';
+            // the energies are added on one thread while the others sum
+            // the forces
+            let mut d = self.ledger.dissipated;
+            rayon::join(
+                || self.sum_pair_forces(&rec.wrench),
+                || {
+                    for e in &rec.energy {
+                        add_stored(stored, [e[0], e[1], e[2], e[3]]);
+                        add_dissipated(&mut d, [e[4], e[5], e[6], e[7]]);
+                    }
+                },
+            );
+            self.ledger.dissipated = d;
+            self.pair_records = rec;
             return;
         }
         self.forces.fill(Default::default());
@@ -134,20 +276,17 @@ impl Adhesion {
             if far {
                 self.prefetch_contact(k + PREFETCH_AHEAD);
             }
-            match evals[k] {
-                Some(e) => {
-                    let c = self.pairs.list[k];
-                    self.apply_pair(&c, &e, stored);
-                    k += 1;
-                }
-                None => {
-                    // the last contact takes its place, as in the serial loop
-                    self.break_contact(k);
-                    evals.swap_remove(k);
-                }
+            if rec.held[k] {
+                let c = self.pairs.list[k];
+                self.apply_pair(&c, &rec.eval(k), stored);
+                k += 1;
+            } else {
+                // the last contact takes its place, as in the serial loop
+                self.break_contact(k);
+                rec.swap_remove(k);
             }
         }
-        self.pair_evals = evals;
+        self.pair_records = rec;
     }
 }
 
@@ -201,9 +340,9 @@ impl Incidence {
 impl Adhesion {
     /// Sets every grain's force and torque to the sum of its pairs', the
     /// grains split among the threads: each grain's sum in the contacts'
-    /// order, so the bits are those of the serial loop. `evals` holds every
+    /// order, so the bits are those of the serial loop. `wrench` holds every
     /// contact's.
-    fn sum_pair_forces(&mut self, evals: &[Option<PairEval>]) {
+    fn sum_pair_forces(&mut self, wrench: &[PairWrench]) {
         let n = self.forces.len();
         self.incidence
             .update(&self.pairs.list, n, self.pairs.version());
@@ -215,18 +354,17 @@ impl Adhesion {
             .for_each(|(c, fs)| {
                 for (l, f) in fs.iter_mut().enumerate() {
                     let g = c * chunk + l;
-                    *f = Default::default();
+                    let mut sum = face::Wrench::default();
                     let (a, b) = (inc.start[g] as usize, inc.start[g + 1] as usize);
                     for &e in &inc.entries[a..b] {
-                        let Some(ev) = &evals[(e >> 1) as usize] else {
-                            continue;
-                        };
+                        let w = &wrench[(e >> 1) as usize];
                         if e & 1 == 0 {
-                            face::sub_add(f, ev.force, ev.torque_i);
+                            face::sub_add(&mut sum, w.force, w.torque_i);
                         } else {
-                            face::add(f, ev.force, ev.torque_j);
+                            face::add(&mut sum, w.force, w.torque_j);
                         }
                     }
+                    *f = sum;
                 }
             });
     }

@@ -25,13 +25,14 @@ const SCENE: &str = r#"(
     run: (duration: 2e-8, snapshots: 0),
 )"#;
 
-/// The `--json` summary of [`SCENE`] with `threads` threads, every step
-/// split among them if more than one.
-fn summary(threads: &str) -> String {
-    let dir = std::env::temp_dir().join(format!("coag-threads-{}", std::process::id()));
+/// The `--json` summary of `SCENE` in dimension `dim` with `threads`
+/// threads, every step split among them if more than one.
+fn summary(dim: u32, threads: &str) -> String {
+    let dir = std::env::temp_dir().join(format!("coag-threads-{}-{dim}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let scene = dir.join("clusters.ron");
-    std::fs::write(&scene, SCENE).unwrap();
+    let text = SCENE.replace("dimension: 3", &format!("dimension: {dim}"));
+    std::fs::write(&scene, text).unwrap();
     let out = dir.join(format!("out-{threads}"));
     let (code, json, err) = coag(&[
         "run",
@@ -48,11 +49,22 @@ fn summary(threads: &str) -> String {
     json
 }
 
-#[test]
-fn two_threads_give_the_bytes_of_one_in_3d() {
-    let one = summary("1");
-    let two = summary("2");
+/// The same bytes on 1 and 2 threads in dimension `dim`, with contacts
+/// broken (the steps where one breaks add the evaluations in order).
+fn same_bytes(dim: u32) {
+    let one = summary(dim, "1");
+    let two = summary(dim, "2");
     assert_eq!(one, two);
     let v: serde_json::Value = serde_json::from_str(one.trim()).unwrap();
     assert!(v["broken_contacts"].as_u64().unwrap() > 0, "{one}");
+}
+
+#[test]
+fn two_threads_give_the_bytes_of_one_in_3d() {
+    same_bytes(3);
+}
+
+#[test]
+fn two_threads_give_the_bytes_of_one_in_2d() {
+    same_bytes(2);
 }

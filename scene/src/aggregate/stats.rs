@@ -42,8 +42,8 @@
 use super::hull::convex_hull_area;
 use super::space::{dot, sub, Point};
 use super::{distance, Aggregate, Aggregate3, AggregateOf, GrainOf};
+use rustc_hash::FxHashMap as HashMap;
 use serde::{Deserialize, Serialize};
-use std::collections::HashMap;
 use std::f64::consts::PI;
 
 /// Default relative contact tolerance on r_i + r_j.
@@ -102,7 +102,7 @@ impl<V: Point> AggregateOf<V> {
             }
             c
         };
-        let mut grid: HashMap<V::Cell, Vec<usize>> = HashMap::new();
+        let mut grid: HashMap<V::Cell, Vec<usize>> = HashMap::default();
         for (i, gi) in g.iter().enumerate() {
             grid.entry(cell(gi.position)).or_default().push(i);
         }
@@ -165,7 +165,7 @@ impl<V: Point> AggregateOf<V> {
                 parent[a.max(b)] = a.min(b);
             }
         }
-        let mut index: HashMap<usize, usize> = HashMap::new();
+        let mut index: HashMap<usize, usize> = HashMap::default();
         let mut out: Vec<Vec<usize>> = Vec::new();
         for i in 0..n {
             let r = root(&mut parent, i);

@@ -70,7 +70,7 @@ pub fn check_overlaps<V: Point>(
     use crate::material::ContactMaterial;
     let rmax = grains.iter().map(|g| g.1).fold(0.0, f64::max);
     let cell = 2.0 * rmax;
-    let mut grid: std::collections::HashMap<V::Cell, Vec<usize>> = std::collections::HashMap::new();
+    let mut grid: rustc_hash::FxHashMap<V::Cell, Vec<usize>> = Default::default();
     let key = |p: V| {
         let mut c = V::Cell::default();
         for (k, x) in c.as_mut().iter_mut().enumerate() {
