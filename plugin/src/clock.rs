@@ -56,8 +56,10 @@ pub enum Follow {
 /// What [`Adhesion::next_step`] asks of the state: the fastest normal
 /// speed (the adaptive step), or for the event rule the fastest speed of a
 /// pair that reaches a contact event within `window` (model time) at its
-/// speed, and of every contact's rolling displacement against xi_crit as
-/// the speed that crosses as much of `smallest_dc`.
+/// speed: a touch, a pull-off, or a slip of a contact's rolling, sliding or
+/// twisting spring (its displacement's rate against its critical value,
+/// [`crate::contact::PairModel::slip_rate`], as the speed that crosses as
+/// much of `smallest_dc`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Watch {
     Normal,

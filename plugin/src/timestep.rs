@@ -4,11 +4,12 @@
 //! contact.
 
 use super::clock::Watch;
+use super::integrate::BodyState;
 use super::rapier::prelude::*;
 use super::{c_dist, face, Adhesion, GrainId};
 use crate::contact::{damping, PairModel};
 use crate::face::Wide;
-use crate::face::{AngVector, Vector};
+use crate::kernel::PairGeometry;
 use crate::material::ContactMaterial;
 use std::collections::HashMap;
 
@@ -97,9 +98,9 @@ impl Adhesion {
     /// the adaptive step follows ([`Watch::Normal`]); or, for
     /// [`Watch::Events`], the fastest of those pairs that reach a contact
     /// event within the window at their speed (an unbonded pair its touch,
-    /// a contact its pull-off): what the event rule follows. Pairs outside
-    /// the narrow phase cannot touch within a step (the prediction distance
-    /// covers the motion).
+    /// a contact its pull-off, or a tangential spring its slip): what the
+    /// event rule follows. Pairs outside the narrow phase cannot touch
+    /// within a step (the prediction distance covers the motion).
     pub fn fastest_normal_speed(
         &self,
         bodies: &RigidBodySet,
@@ -111,12 +112,22 @@ impl Adhesion {
             (!self.is_bonded(a, b)).then_some((a, b))
         });
         let state = |id: GrainId| {
-            let b = &bodies[self.grains[id as usize].body];
-            (b.translation().wide(), b.linvel().wide())
+            let g = &self.grains[id as usize];
+            let b = &bodies[g.body];
+            BodyState {
+                pos: b.translation().wide(),
+                vel: b.linvel().wide(),
+                rot: face::rotation(&g.angle),
+                spin: b.angvel().wide(),
+            }
         };
-        let spin = |id: GrainId| bodies[self.grains[id as usize].body].angvel().wide();
-        let mut vmax = self.fastest_normal_speed_of(state, spin, &self.pairs.list, unbonded, watch);
-        vmax = self.walls_normal_speed(vmax);
+        let (cs, ps) = (&self.pairs.list, &self.pairs.pointers[..]);
+        let mut vmax = self.fastest_normal_speed_of(state, (cs, ps), unbonded, watch);
+        vmax = self.walls_normal_speed(vmax, watch);
+        let state = |id: GrainId| {
+            let s = state(id);
+            (s.pos, s.vel)
+        };
         vmax = self.surfaces_approach_speed(state, narrow_phase, vmax);
         vmax
     }
@@ -127,55 +138,48 @@ impl Adhesion {
     /// [`Adhesion::advance_state`]). With many pairs they are split among
     /// the threads (a largest value: the same for any split).
     pub fn fastest_normal_speed_listed(&self, watch: Watch) -> f64 {
-        let state = |id: GrainId| {
-            let st = &self.scratch[id as usize];
-            (st.pos, st.vel)
-        };
-        let spin = |id: GrainId| self.scratch[id as usize].spin;
+        let state = |id: GrainId| self.scratch[id as usize];
         let pairs = self.neighbour_pairs();
         let n = self.pairs.len() + pairs.len();
+        let (cs, ps) = (&self.pairs.list, &self.pairs.pointers[..]);
         if crate::parallel::in_parallel(n) {
             use rayon::prelude::*;
             let chunk = crate::parallel::chunk(n);
-            let bonded = self
-                .pairs
-                .list
+            let bonded = cs
                 .par_chunks(chunk)
-                .map(|cs| self.fastest_normal_speed_of(state, spin, cs, [].into_iter(), watch))
+                .enumerate()
+                .map(|(k, cs)| {
+                    let ps = ps.get(k * chunk..k * chunk + cs.len()).unwrap_or(&[]);
+                    self.fastest_normal_speed_of(state, (cs, ps), [].into_iter(), watch)
+                })
                 .reduce(|| 0.0, f64::max);
             let unbonded = pairs
                 .par_chunks(chunk)
-                .map(|ps| self.fastest_normal_speed_of(state, spin, &[], ps.iter().copied(), watch))
+                .map(|u| self.fastest_normal_speed_of(state, (&[], &[]), u.iter().copied(), watch))
                 .reduce(|| 0.0, f64::max);
-            return self.walls_normal_speed(bonded.max(unbonded));
+            return self.walls_normal_speed(bonded.max(unbonded), watch);
         }
-        let v = self.fastest_normal_speed_of(
-            state,
-            spin,
-            &self.pairs.list,
-            pairs.iter().copied(),
-            watch,
-        );
-        self.walls_normal_speed(v)
+        let v = self.fastest_normal_speed_of(state, (cs, ps), pairs.iter().copied(), watch);
+        self.walls_normal_speed(v, watch)
     }
 
-    /// The largest speed `watch` asks for over the bonded contacts
-    /// `bonded` and the unbonded pairs `unbonded` (not the surfaces').
+    /// The largest speed `watch` asks for over the bonded contacts and
+    /// their pointers `bonded` (none: no tangential springs) and the
+    /// unbonded pairs `unbonded` (not the surfaces').
     fn fastest_normal_speed_of(
         &self,
-        state: impl Fn(GrainId) -> (Vector, Vector),
-        spin: impl Fn(GrainId) -> AngVector,
-        bonded: &[super::Contact],
+        state: impl Fn(GrainId) -> BodyState,
+        (bonded, pointers): (&[super::Contact], &[face::Ptrs]),
         unbonded: impl Iterator<Item = (GrainId, GrainId)>,
         watch: Watch,
     ) -> f64 {
         // the overlap r_a + r_b - d and its rate of the pair
         let overlap = |a: GrainId, b: GrainId| {
-            let ((pa, va), (pb, vb)) = (state(a), state(b));
-            let rel = pb - pa;
+            let (sa, sb) = (state(a), state(b));
+            let rel = sb.pos - sa.pos;
             let d = c_dist(rel);
             let sum = self.grains[a as usize].radius + self.grains[b as usize].radius;
-            (sum - d, -(vb - va).dot(rel) / d)
+            (sum - d, -(sb.vel - sa.vel).dot(rel) / d)
         };
         let mut vmax: f64 = 0.0;
         match watch {
@@ -191,21 +195,25 @@ impl Adhesion {
                 window,
                 smallest_dc,
             } => {
-                for c in bonded {
+                for (k, c) in bonded.iter().enumerate() {
                     let (delta, rate) = overlap(c.i, c.j);
                     let model = &self.models[c.model as usize];
                     // a contact separating towards its pull-off overlap
                     if rate < 0.0 && delta + rate * window <= model.break_overlap {
                         vmax = vmax.max(-rate);
                     }
-                    // the rolling displacement of a contact against xi_crit,
-                    // as the speed that crosses as much of smallest_dc: its
-                    // rate is at most R |omega_i - omega_j| (R reduced)
-                    if let Some(xi) = model.rolling.as_ref().map(|r| r.critical_displacement) {
-                        if xi.is_finite() {
-                            let w = face::spin_norm(spin(c.i) - spin(c.j)) * model.reduced_radius;
-                            vmax = vmax.max(w * smallest_dc / xi);
-                        }
+                    // a tangential spring growing towards its slip, as the
+                    // speed that crosses as much of smallest_dc
+                    if let Some(p) = pointers.get(k) {
+                        let (si, sj) = (state(c.i), state(c.j));
+                        let g = PairGeometry {
+                            rel: sj.pos - si.pos,
+                            vrel: sj.vel - si.vel,
+                            rot: [si.rot, sj.rot],
+                        };
+                        let growth = face::pair_slip_growth(model, &g, p, [si.spin, sj.spin]);
+                        let w = model.slip_rate(&growth, c.last.root, c.last.force, window);
+                        vmax = vmax.max(w * smallest_dc);
                     }
                 }
                 // an unbonded pair approaching its touch

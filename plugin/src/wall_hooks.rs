@@ -2,6 +2,7 @@
 //! their share of the time-step limits, the neighbour list, the event
 //! corrections and the ledger.
 
+use super::clock::Watch;
 use super::contacts::NormalMotion;
 use super::integrate::BodyState;
 use super::neighbours::Neighbours;
@@ -70,10 +71,34 @@ impl Adhesion {
     }
 
     /// `vmax` or the fastest normal speed of a wall contact or approach of a
-    /// listed grain/surface pair, whichever is larger.
-    pub(super) fn walls_normal_speed(&self, mut vmax: f64) -> f64 {
+    /// listed grain/surface pair, whichever is larger; with
+    /// [`Watch::Events`] also a wall contact's tangential spring growing
+    /// towards its slip within the window, as the speed that crosses as
+    /// much of the smallest delta_c (the grain's state the plugin's record,
+    /// the surface's that of the last force evaluation).
+    pub(super) fn walls_normal_speed(&self, mut vmax: f64, watch: Watch) -> f64 {
         for w in &self.walls.list {
             vmax = vmax.max(w.normal_speed.abs());
+        }
+        if let Watch::Events {
+            window,
+            smallest_dc,
+        } = watch
+        {
+            let ps = &self.walls.pointers;
+            for (w, p) in self.walls.list.iter().zip(ps) {
+                let Some(st) = self.surface_states.get(w.surface as usize) else {
+                    continue;
+                };
+                let g = self.wall_geometry(w.grain, w.surface);
+                let foot = face::flat_centre(&g) + face::flat_normal(&g) * g.distance;
+                let vs = face::point_velocity(st.vel, st.spin, st.com, foot);
+                let gs = &self.scratch[w.grain as usize];
+                let model = &self.flat_models[w.model as usize];
+                let growth = face::flat_slip_growth(model, &g, p, [gs.vel, vs], [gs.spin, st.spin]);
+                let rate = model.slip_rate(&growth, w.last.root, w.last.force, window);
+                vmax = vmax.max(rate * smallest_dc);
+            }
         }
         if let Some(nb) = &self.neighbours {
             for &(g, s) in &nb.walls {

@@ -44,7 +44,7 @@
 //! changed the forces ([`PairOutput::rolling_slip_jump`]).
 
 use super::planar::{add, dot, half_versine, rel_angle, rolling_forces, sub, unrotate};
-use super::{rotate, rotation_by, JkrState, PairModel, PairOutput, Tangential};
+use super::{rotate, rotation_by, Growth, JkrState, PairModel, PairOutput, SlipGrowth, Tangential};
 use crate::material::ContactMaterial;
 
 /// Where a grain meets a surface, in the world frame: `V` a vector, `R` a
@@ -259,6 +259,39 @@ impl PairModel {
     /// the break overlap plus what the rolling and sliding springs hold.
     pub fn flat_energy_at_break(&self, g: &FlatGeometry, ptr: Option<&FlatPointers>) -> f64 {
         self.break_energy_with(|x| self.flat_springs(x, g, ptr))
+    }
+
+    /// The rolling and sliding displacements of a flat contact at `g` and
+    /// their rates ([`PairModel::planar_slip_growth`] on a flat), with the
+    /// grain's velocity and spin `v_i`, `w_i` and the surface's velocity at
+    /// the contact and spin `v_s`, `w_s`: n, t and p_j turn with the
+    /// surface, a_i at w_i - w_s; s = R sin a_i + t.(x_i - A) with A moving
+    /// at `v_s`.
+    pub fn flat_slip_growth(
+        &self,
+        g: &FlatGeometry,
+        ptr: &FlatPointers,
+        [v_i, v_s]: [[f64; 2]; 2],
+        [w_i, w_s]: [f64; 2],
+    ) -> SlipGrowth {
+        let (ci, cj, offset) = angles(g, ptr);
+        let mut out = SlipGrowth::default();
+        if self.rolling.is_some() {
+            out.rolling = self.planar_rolling_growth(ci, cj, w_s - w_i);
+        }
+        if self.sliding.is_some() {
+            let (n, r) = (g.normal, self.radius_i);
+            let a = rotate(ptr.anchor, g.rot_j);
+            let arm = [
+                g.centre[0] - g.origin[0] - a[0],
+                g.centre[1] - g.origin[1] - a[1],
+            ];
+            let dv = [v_i[0] - v_s[0], v_i[1] - v_s[1]];
+            // t turns at w_s: dt/dt = -w_s n
+            let ds = r * ci[0] * (w_i - w_s) + dot([-n[1], n[0]], dv) - w_s * dot(n, arm);
+            out.sliding = Growth::scalar(r * ci[1] + offset, ds);
+        }
+        out
     }
 
     /// Rolling and sliding energies of a flat contact at contact radius ratio x.

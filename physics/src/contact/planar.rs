@@ -252,13 +252,7 @@ impl PairModel {
     ) -> [f64; 2] {
         let (mut er, mut es) = (0.0, 0.0);
         if let Some(ptr) = pointers {
-            let d = (rel[0] * rel[0] + rel[1] * rel[1]).sqrt();
-            let n = [rel[0] / d, rel[1] / d];
-            let t = [-n[1], n[0]];
-            let pi = rotate(ptr.p_i, rot_i);
-            let pj = rotate(ptr.p_j, rot_j);
-            let ci = [dot(pi, n), dot(pi, t)];
-            let cj = [-dot(pj, n), -dot(pj, t)];
+            let (_, _, ci, cj) = angles_at(rel, rot_i, rot_j, ptr);
             if let Some(rl) = &self.rolling {
                 let (sb, cb) = rel_angle(ci, cj);
                 er =
@@ -370,6 +364,23 @@ fn sq(v: f64) -> f64 {
 #[inline]
 pub(super) fn dot(a: [f64; 2], b: [f64; 2]) -> f64 {
     a[0] * b[0] + a[1] * b[1]
+}
+
+/// The normal n, the distance d and the pointers' (cos a, sin a) `ci`,
+/// `cj` of a contact at `rel` = x_j - x_i with body rotations `rot_*`.
+#[inline]
+pub(super) fn angles_at(
+    rel: [f64; 2],
+    rot_i: [f64; 2],
+    rot_j: [f64; 2],
+    ptr: &Pointers,
+) -> ([f64; 2], f64, [f64; 2], [f64; 2]) {
+    let d = (rel[0] * rel[0] + rel[1] * rel[1]).sqrt();
+    let n = [rel[0] / d, rel[1] / d];
+    let t = [-n[1], n[0]];
+    let pi = rotate(ptr.p_i, rot_i);
+    let pj = rotate(ptr.p_j, rot_j);
+    (n, d, [dot(pi, n), dot(pi, t)], [-dot(pj, n), -dot(pj, t)])
 }
 
 /// Rotates `v` by the rotation (cos, sin).

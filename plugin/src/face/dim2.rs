@@ -1,5 +1,7 @@
 use super::{Narrow, Wide};
-use crate::contact::{FlatGeometry, FlatPointers, ForceJump, PairModel, PairOutput, Pointers};
+use crate::contact::{
+    FlatGeometry, FlatPointers, ForceJump, PairModel, PairOutput, Pointers, SlipGrowth,
+};
 use crate::kernel::{Flat, Kernel, Pair, PairGeometry};
 /// A vector of the physics (f64, whatever the world's precision).
 pub type Vector = glam::DVec2;
@@ -184,6 +186,29 @@ impl Kernel for Pair {
     fn energy_at_break(m: &PairModel, g: &PairGeometry, h: Option<&Ptrs>) -> f64 {
         m.energy_at_break(g.rot[0], g.rot[1], g.rel.into(), h)
     }
+}
+/// The tangential displacements of pair contact `g` and their rates at
+/// spins `w` ([`PairModel::planar_slip_growth`]).
+#[inline]
+pub(crate) fn pair_slip_growth(
+    m: &PairModel,
+    g: &PairGeometry,
+    p: &Ptrs,
+    w: [AngVector; 2],
+) -> SlipGrowth {
+    m.planar_slip_growth(g.rel.into(), g.vrel.into(), g.rot, w, p)
+}
+/// The same of a grain on a surface: velocities `v` and spins `w` of the
+/// grain and of the surface at the contact ([`PairModel::flat_slip_growth`]).
+#[inline]
+pub fn flat_slip_growth(
+    m: &PairModel,
+    g: &FlatGeo,
+    p: &FlatPtrs,
+    v: [Vector; 2],
+    w: [AngVector; 2],
+) -> SlipGrowth {
+    m.flat_slip_growth(g, p, [v[0].into(), v[1].into()], w)
 }
 /// Force on j of an output.
 #[inline]

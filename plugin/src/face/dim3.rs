@@ -2,7 +2,8 @@ use super::{Narrow, Wide};
 use crate::contact::spatial::rotation_by_vector;
 use crate::contact::spatial::{SpatialBatch, SpatialLanes};
 use crate::contact::{
-    ForceJump, PairModel, SpatialFlatGeometry, SpatialFlatPointers, SpatialOutput, SpatialPointers,
+    ForceJump, PairModel, SlipGrowth, SpatialFlatGeometry, SpatialFlatPointers, SpatialOutput,
+    SpatialPointers,
 };
 use crate::kernel::{Batched, Flat, Kernel, Pair, PairGeometry};
 use glam::{DQuat, DVec3};
@@ -210,6 +211,29 @@ impl Batched for Pair {
     fn evaluate_batch(m: &PairModel, poses: &SpatialLanes, out: &mut SpatialBatch) {
         m.evaluate_spatial_lanes(poses, out);
     }
+}
+/// The tangential displacements of pair contact `g` and their rates at
+/// spins `w` ([`PairModel::spatial_slip_growth`]).
+#[inline]
+pub(crate) fn pair_slip_growth(
+    m: &PairModel,
+    g: &PairGeometry,
+    p: &Ptrs,
+    w: [AngVector; 2],
+) -> SlipGrowth {
+    m.spatial_slip_growth(g.rel, g.vrel, g.rot, w, p)
+}
+/// The same of a grain on a surface: velocities `v` and spins `w` of the
+/// grain and of the surface at the contact ([`PairModel::flat_spatial_slip_growth`]).
+#[inline]
+pub fn flat_slip_growth(
+    m: &PairModel,
+    g: &FlatGeo,
+    p: &FlatPtrs,
+    v: [Vector; 2],
+    w: [AngVector; 2],
+) -> SlipGrowth {
+    m.flat_spatial_slip_growth(g, p, v, w)
 }
 /// Force on j of an output.
 #[inline]

@@ -39,8 +39,9 @@
 //! ([`crate::contact::PairOutput::rolling_slip_jump`]). In the plane z = 0, with rotations
 //! about z, this is the 2D flat model.
 
+use super::super::reach::tangential_growth;
 use super::super::spatial::{rotation_about, tangential_part, twist, x_axis};
-use super::super::{JkrState, PairModel, Tangential};
+use super::super::{Growth, JkrState, PairModel, SlipGrowth, Tangential};
 use super::{FlatGeometry, FlatPointers};
 use crate::contact::{SpatialEnergies, SpatialOutput};
 use glam::{DQuat, DVec3};
@@ -242,6 +243,35 @@ impl PairModel {
             *ptr = st.pointers(g);
         }
         self.flat_springs_with(&st, [x, y], twist_now)
+    }
+
+    /// [`PairModel::flat_slip_growth`] in 3D ([`PairModel::spatial_slip_growth`]
+    /// on a flat): u_i turns at w_i, u_j, n and the surface's frame at
+    /// w_s, the anchor moves at `v_s`.
+    pub fn flat_spatial_slip_growth(
+        &self,
+        g: &SpatialFlatGeometry,
+        ptr: &SpatialFlatPointers,
+        [v_i, v_s]: [DVec3; 2],
+        [w_i, w_s]: [DVec3; 2],
+    ) -> SlipGrowth {
+        let (r, n) = (self.radius_i, g.normal);
+        let st = Strain::at(g, ptr, r);
+        let (dui, duj) = (w_i.cross(st.ui), w_s.cross(st.uj));
+        let mut out = SlipGrowth::default();
+        if self.rolling.is_some() {
+            out.rolling = Growth::vector((st.ui - st.uj) * r, (dui - duj) * r);
+        }
+        if self.sliding.is_some() {
+            let c = g.centre + st.ui * r - st.anchor;
+            let dc = v_i + dui * r - v_s;
+            out.sliding = tangential_growth([c, dc], [n, w_s.cross(n)]);
+        }
+        if self.twisting.is_some() {
+            let (phi, dphi) = st.twist();
+            out.twisting = Growth::scalar(phi, dphi.dot(w_s - w_i));
+        }
+        out
     }
 
     /// The springs' generalized forces at strain `st`, x = a/a0 (y = x^(1/2)).
