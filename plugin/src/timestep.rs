@@ -8,6 +8,7 @@ use super::integrate::BodyState;
 use super::rapier::prelude::*;
 use super::{c_dist, face, Adhesion, GrainId};
 use crate::contact::{damping, PairModel};
+use crate::face::Vector;
 use crate::face::Wide;
 use crate::kernel::PairGeometry;
 use crate::material::ContactMaterial;
