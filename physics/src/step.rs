@@ -5,7 +5,8 @@
 //! The automatic step of the event rule (`SpeedRule::Events`) is T_min /
 //! [`STEPS_PER_PERIOD`] halved as often as needed ([`level_step`]) for
 //! every pair near a contact event (an approaching pair about to touch, a
-//! separating contact about to reach its pull-off) to cross at most
+//! separating contact about to reach its pull-off, a tangential spring
+//! about to slip: [`crate::contact::reach`]) to cross at most
 //! [`EVENT_FRACTION`] delta_c per step; re-chosen every step, it shrinks at
 //! once and grows by one level after [`EVENT_HOLD`] steps that allow it.
 //! The events themselves are booked at the work they do on the stepped
