@@ -270,7 +270,6 @@ impl Adhesion {
             return;
         }
         self.forces.fill(Default::default());
-        let far = self.grains.len() >= PREFETCH_GRAINS;
         let mut k = 0;
         while k < self.pairs.len() {
             if far {

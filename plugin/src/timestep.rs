@@ -174,13 +174,22 @@ impl Adhesion {
         unbonded: impl Iterator<Item = (GrainId, GrainId)>,
         watch: Watch,
     ) -> f64 {
-        // the overlap r_a + r_b - d and its rate of the pair
-        let overlap = |a: GrainId, b: GrainId| {
+        // where the pair meets, the spins, the overlap r_a + r_b - d and its rate
+        let pair = |a: GrainId, b: GrainId| {
             let (sa, sb) = (state(a), state(b));
-            let rel = sb.pos - sa.pos;
-            let d = c_dist(rel);
+            let g = PairGeometry {
+                rel: sb.pos - sa.pos,
+                vrel: sb.vel - sa.vel,
+                rot: [sa.rot, sb.rot],
+            };
+            let d = c_dist(g.rel);
             let sum = self.grains[a as usize].radius + self.grains[b as usize].radius;
-            (sum - d, -(sb.vel - sa.vel).dot(rel) / d)
+            let (delta, rate) = (sum - d, -g.vrel.dot(g.rel) / d);
+            (g, [sa.spin, sb.spin], delta, rate)
+        };
+        let overlap = |a: GrainId, b: GrainId| {
+            let (_, _, delta, rate) = pair(a, b);
+            (delta, rate)
         };
         let mut vmax: f64 = 0.0;
         match watch {
@@ -197,7 +206,7 @@ impl Adhesion {
                 smallest_dc,
             } => {
                 for (k, c) in bonded.iter().enumerate() {
-                    let (delta, rate) = overlap(c.i, c.j);
+                    let (g, spins, delta, rate) = pair(c.i, c.j);
                     let model = &self.models[c.model as usize];
                     // a contact separating towards its pull-off overlap
                     if rate < 0.0 && delta + rate * window <= model.break_overlap {
@@ -206,13 +215,7 @@ impl Adhesion {
                     // a tangential spring growing towards its slip, as the
                     // speed that crosses as much of smallest_dc
                     if let Some(p) = pointers.get(k) {
-                        let (si, sj) = (state(c.i), state(c.j));
-                        let g = PairGeometry {
-                            rel: sj.pos - si.pos,
-                            vrel: sj.vel - si.vel,
-                            rot: [si.rot, sj.rot],
-                        };
-                        let growth = face::pair_slip_growth(model, &g, p, [si.spin, sj.spin]);
+                        let growth = face::pair_slip_growth(model, &g, p, spins);
                         let w = model.slip_rate(&growth, c.last.root, c.last.force, window);
                         vmax = vmax.max(w * smallest_dc);
                     }
