@@ -7,8 +7,12 @@
 //! every pair near a contact event (an approaching pair about to touch, a
 //! separating contact about to reach its pull-off, a tangential spring
 //! about to slip: [`crate::contact::reach`]) to cross at most
-//! [`EVENT_FRACTION`] delta_c per step; re-chosen every step, it shrinks at
-//! once and grows by one level after [`EVENT_HOLD`] steps that allow it.
+//! [`EVENT_FRACTION`] delta_c per step, and never finer than the bound
+//! rule's step; re-chosen every step, it shrinks at once and grows by one
+//! level after [`EVENT_HOLD`] period-limited steps of time that allow it
+//! (each change of the step moves the leapfrog's conserved energy by up to
+//! (omega dt)^2 / 8 of what the contacts vibrate with, so it changes
+//! rarely).
 //! The events themselves are booked at the work they do on the stepped
 //! motion (docs/numerics.md), so the step may cross more than the bound
 //! rule's [`OVERLAP_FRACTION`]. The bound rule (the default) is
@@ -38,9 +42,10 @@ pub const EVENT_FRACTION: f64 = 0.1;
 /// limit: a pair is near an event if it reaches it within this many such
 /// steps at its current speed.
 pub const EVENT_LOOKAHEAD: f64 = 4.0;
-/// Steps the event rule waits, with every level allowing a longer step,
-/// before the step doubles.
-pub const EVENT_HOLD: u32 = 64;
+/// How long the event rule waits, with every level allowing a longer step,
+/// before the step doubles: this many steps of the period limit (0.64
+/// shortest periods), that is `EVENT_HOLD` 2^k steps at level k.
+pub const EVENT_HOLD: u64 = 32;
 /// Most halvings of the period limit the event rule makes.
 pub const MAX_LEVEL: u32 = 40;
 

@@ -12,7 +12,7 @@ use super::Adhesion;
 use crate::rapier::prelude::RigidBodySet;
 use crate::step::{
     level_step, speed_limit, step_for, SpeedRule, ADAPTIVE_GROWTH, EVENT_FRACTION, EVENT_HOLD,
-    EVENT_LOOKAHEAD, MAX_OVERLAP_FRACTION, MIN_STEPS_PER_PERIOD,
+    EVENT_LOOKAHEAD, MAX_LEVEL, MAX_OVERLAP_FRACTION, MIN_STEPS_PER_PERIOD,
 };
 use crate::step::{OVERLAP_FRACTION, STEPS_PER_PERIOD};
 
@@ -46,9 +46,10 @@ pub enum Follow {
     /// A constant step (forced, or the bound rule's).
     #[default]
     Constant,
-    /// The event rule: the period limit halved `level` times; `hold` steps
-    /// in a row have allowed a longer one.
-    Events { level: u32, hold: u32 },
+    /// The event rule: the period limit halved `level` times, at most
+    /// `finest` times (the bound rule's step); `hold` steps in a row have
+    /// allowed a longer one.
+    Events { level: u32, hold: u64, finest: u32 },
     /// The adaptive step.
     Adaptive,
 }
@@ -235,7 +236,20 @@ impl Adhesion {
         } else if forced.is_none() && rule.speed_rule == SpeedRule::Events {
             let top = self.shortest_period().unwrap_or(f64::INFINITY) / rule.steps_per_period;
             let level = level_step(top, dt);
-            Follow::Events { level, hold: 0 }
+            // never finer than the bound rule's step: it resolves every
+            // approach at overlap_fraction delta_c already
+            let bound = StepRule {
+                speed_rule: SpeedRule::Bound,
+                ..rule
+            };
+            let finest = self
+                .resolve_step(bodies, &bound, None)
+                .map_or(MAX_LEVEL, |b| level_step(top, b));
+            Follow::Events {
+                level: level.min(finest),
+                hold: 0,
+                finest,
+            }
         } else {
             Follow::Constant
         };
@@ -304,8 +318,9 @@ impl Adhesion {
     /// the event rule period / steps_per_period halved k times, k the
     /// fewest halvings that keep event_fraction delta_c per step at the
     /// fastest speed `v` of a pair within [`EVENT_LOOKAHEAD`] period-limited
-    /// steps of an event (k grows at once and falls by one after
-    /// [`EVENT_HOLD`] steps in a row that allow it); else the planned one;
+    /// steps of an event, at most the bound rule's level (k grows at once
+    /// and falls by one after [`EVENT_HOLD`] period-limited steps of time,
+    /// EVENT_HOLD 2^k steps, in a row that allow it); else the planned one;
     /// clipped to land on the horizon. `speed(self, watch)` gives `v`. The
     /// coming step becomes it.
     pub fn next_step(&mut self, speed: impl FnOnce(&Adhesion, Watch) -> f64) -> f64 {
@@ -319,7 +334,11 @@ impl Adhesion {
                 next = p.by_period.min(by_speed).min(ADAPTIVE_GROWTH * p.nominal);
                 p.nominal = next;
             }
-            Follow::Events { level, hold } => {
+            Follow::Events {
+                level,
+                hold,
+                finest,
+            } => {
                 let top = self.clock.plan.by_period;
                 let window = self.event_window();
                 let smallest_dc = self.clock.plan.smallest_dc;
@@ -331,15 +350,20 @@ impl Adhesion {
                     },
                 );
                 let p = &mut self.clock.plan;
-                let need = level_step(top, speed_limit(p.smallest_dc, v, p.rule.event_fraction));
+                let need = level_step(top, speed_limit(p.smallest_dc, v, p.rule.event_fraction))
+                    .min(finest);
                 let (level, hold) = if need >= level {
                     (need, 0)
-                } else if hold + 1 >= EVENT_HOLD {
+                } else if hold + 1 >= EVENT_HOLD << level {
                     (level - 1, 0)
                 } else {
                     (level, hold + 1)
                 };
-                p.follow = Follow::Events { level, hold };
+                p.follow = Follow::Events {
+                    level,
+                    hold,
+                    finest,
+                };
                 next = level_of(top, level);
                 p.nominal = next;
             }

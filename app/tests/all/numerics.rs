@@ -129,6 +129,21 @@ fn event_rule_takes_the_period_limit_away_from_events_and_halves_it_at_them() {
     assert!(touch <= 0.1 * dc / v * (1.0 + 1e-9), "touch {touch:e}");
     let broke = at_break.expect("the grains bounce");
     assert!(broke <= 0.1 * dc / (0.5 * v), "break {broke:e}");
+    // the step grows by one level at a time, after EVENT_HOLD steps of the
+    // period limit in a row at the finer level (the shrinks are at once)
+    let mut run = 0;
+    for w in steps.windows(2) {
+        run += 1;
+        if w[1] > w[0] {
+            assert_eq!(w[1], 2.0 * w[0]);
+            let held = run as f64 * w[0];
+            let hold = coag::planar::plugin::step::EVENT_HOLD as f64 * top;
+            assert!(held >= hold * (1.0 - 1e-9), "{held:e} < {hold:e}");
+        }
+        if w[1] != w[0] {
+            run = 0;
+        }
+    }
     // far from both events the period limit, before and after
     assert!(steps.iter().take(400).any(|&dt| dt == top));
     assert_eq!(*steps.last().unwrap(), top);
@@ -144,6 +159,40 @@ fn event_rule_takes_the_period_limit_away_from_events_and_halves_it_at_them() {
     assert_eq!(a.position, b.position);
     assert_eq!(a.velocity, b.velocity);
     assert_eq!(s.steps(), again.steps());
+}
+
+/// The event rule never steps finer than the bound rule: where the bound
+/// step is the period limit (a monomer at 50 cm/s onto a 10-grain cluster,
+/// hit off centre) the rolling spring about to slip does not halve it, and
+/// the run is the bound rule's, step for step and bit for bit. (The bound
+/// step resolves every approach at overlap_fraction delta_c; a change of
+/// level costs up to (omega dt)^2 / 8 of what the contacts vibrate with.
+/// Without the cap 11 812 of these steps were finer.)
+#[test]
+fn event_rule_is_never_finer_than_the_bound_rule() {
+    let g = testbed::cluster_monomer(&ice(), 10, 1e-5, 50.0, 3);
+    let control = TimeStepControl {
+        speed_rule: SpeedRule::Events,
+        ..TimeStepControl::default()
+    };
+    let (mut e, mut b) = (sim(&g, control), sim(&g, bound()));
+    let top = e.adhesion.shortest_period().unwrap() * e.units().time / 50.0;
+    assert_eq!(b.time_step(), top, "the bound step is the period limit");
+    while e.time() < 2e-7 {
+        assert_eq!(e.time_step(), top);
+        e.step().unwrap();
+        b.step().unwrap();
+    }
+    assert!(e.adhesion.contacts_made() > 0);
+    let slips = e.ledger().dissipated.rolling;
+    assert!(slips > 0.0, "the rolling spring slips");
+    for k in 0..g.len() as u32 {
+        let (p, q) = (e.grain_state(k), b.grain_state(k));
+        assert_eq!(
+            (p.position, p.velocity, p.spin),
+            (q.position, q.velocity, q.spin)
+        );
+    }
 }
 
 #[test]
