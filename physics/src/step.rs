@@ -15,7 +15,7 @@
 //! rarely).
 //! The events themselves are booked at the work they do on the stepped
 //! motion (docs/numerics.md), so the step may cross more than the bound
-//! rule's [`OVERLAP_FRACTION`]. The bound rule (the default) is
+//! rule's [`OVERLAP_FRACTION`]. The event rule is the default. The bound rule is
 //! min(T_min / [`STEPS_PER_PERIOD`], [`OVERLAP_FRACTION`] delta_c / v) with
 //! v a bound of every relative speed, chosen once: with 0.01 delta_c per
 //! step, making a contact costs at most about 0.5 % of the hysteresis loop
@@ -54,14 +54,14 @@ pub const MAX_LEVEL: u32 = 40;
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
 pub enum SpeedRule {
-    /// The event rule: re-chosen every step from the pairs near a contact
-    /// event, [`EVENT_FRACTION`] delta_c per step at their speed, the
-    /// period limit elsewhere.
-    Events,
-    /// The bound rule (the default): chosen once, `overlap_fraction`
-    /// delta_c per step at twice the largest speed in the centre-of-mass
-    /// frame (a bound of every relative speed).
+    /// The event rule (the default): re-chosen every step from the pairs
+    /// near a contact event, [`EVENT_FRACTION`] delta_c per step at their
+    /// speed, the period limit elsewhere.
     #[default]
+    Events,
+    /// The bound rule: chosen once, `overlap_fraction` delta_c per step at
+    /// twice the largest speed in the centre-of-mass frame (a bound of
+    /// every relative speed).
     Bound,
 }
 

@@ -34,7 +34,7 @@ impl Default for StepRule {
         StepRule {
             steps_per_period: STEPS_PER_PERIOD,
             overlap_fraction: OVERLAP_FRACTION,
-            speed_rule: SpeedRule::Bound,
+            speed_rule: SpeedRule::default(),
             event_fraction: EVENT_FRACTION,
         }
     }

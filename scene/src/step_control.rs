@@ -16,10 +16,11 @@ pub struct TimeStepControl {
     /// Steps per shortest contact oscillation period (normal, rolling or
     /// sliding mode of the stiffest contact that can occur). Default 50.
     pub steps_per_period: f64,
-    /// What bounds the automatic step besides the period: `bound` (the
-    /// default: `overlap_fraction` at a bound of every relative speed,
-    /// chosen once) or `events` (the pairs near a contact event, re-chosen
-    /// every step; docs/numerics.md, "The event rule").
+    /// What bounds the automatic step besides the period: `events` (the
+    /// default: the pairs near a contact event, re-chosen every step, never
+    /// finer than the bound rule's; docs/numerics.md, "The event rule") or
+    /// `bound` (`overlap_fraction` at a bound of every relative speed,
+    /// chosen once).
     pub speed_rule: SpeedRule,
     /// Largest fraction of the smallest delta_c that the fastest approach may
     /// cross in one step of the `bound` rule and of the adaptive step.
@@ -74,7 +75,7 @@ impl Default for TimeStepControl {
     fn default() -> Self {
         TimeStepControl {
             steps_per_period: STEPS_PER_PERIOD,
-            speed_rule: SpeedRule::Bound,
+            speed_rule: SpeedRule::default(),
             overlap_fraction: OVERLAP_FRACTION,
             event_fraction: EVENT_FRACTION,
             fixed: None,

@@ -15,7 +15,7 @@ use coag::spatial::outcome::{
 };
 use coag::spatial::plugin::GrainId;
 use coag::spatial::relax::{relax, RelaxSettings};
-use coag::spatial::world::{GrainInit, GrainState, Simulation, TimeStepControl};
+use coag::spatial::world::{GrainInit, GrainState, Simulation, SpeedRule, TimeStepControl};
 use glam::DQuat;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -30,14 +30,15 @@ fn ice() -> Material {
 }
 
 fn sim(grains: &[GrainInit]) -> Simulation {
-    Simulation::new(
-        vec![ice()],
-        &[],
-        grains,
-        ModelOptions::default(),
-        &TimeStepControl::default(),
-    )
-    .unwrap()
+    sim_under(grains, SpeedRule::default())
+}
+
+fn sim_under(grains: &[GrainInit], speed_rule: SpeedRule) -> Simulation {
+    let control = TimeStepControl {
+        speed_rule,
+        ..TimeStepControl::default()
+    };
+    Simulation::new(vec![ice()], &[], grains, ModelOptions::default(), &control).unwrap()
 }
 
 fn bonds(sim: &Simulation) -> BTreeSet<(GrainId, GrainId)> {
@@ -236,6 +237,11 @@ fn bond_angle_and_nonrigid_displacement_of_a_bent_chain() {
 /// Two 1e-5 cm ice grains approaching head-on along (1, 2, 2) / 3 at the
 /// relative speed `v` (centre-of-mass frame), 0.5 delta_c apart.
 fn head_on(v: f64) -> Simulation {
+    head_on_under(v, SpeedRule::default())
+}
+
+/// [`head_on`] under the step rule `rule`.
+fn head_on_under(v: f64, rule: SpeedRule) -> Simulation {
     let dc = ContactMaterial::like(&ice(), R, R).critical_displacement();
     let u = [1.0 / 3.0, 2.0 / 3.0, 2.0 / 3.0];
     let x = u.map(|c| c * (2.0 * R + 0.5 * dc));
@@ -257,7 +263,7 @@ fn head_on(v: f64) -> Simulation {
             tag: 1,
         },
     ];
-    sim(&grains)
+    sim_under(&grains, rule)
 }
 
 fn settle() -> Settle {
@@ -276,50 +282,61 @@ fn settle() -> Settle {
 #[test]
 fn two_grains_3d_stick_below_and_bounce_above_the_critical_velocity() {
     let vc = 1771.5;
-    let mut stick = head_on(0.9 * vc);
-    let r = run_collision(&mut stick, &settle(), &mut |_| {}).unwrap();
-    let o = &r.outcome;
-    assert!(!o.bounced && o.stuck_without_restructuring, "{o:?}");
-    assert_eq!((o.fragments.clone(), o.new_contacts), (vec![2], 1));
-    // two spheres a distance d apart: R_g = d / 2, porosity 1 - 2 r^3 /
-    // (sqrt(5/3) d / 2)^3 (0.0705 touching; the pair vibrates about delta0)
-    let porosity = |f: &Frame| {
-        let (p, q) = (f.grains[0].position, f.grains[1].position);
-        let d = (0..3).map(|k| (p[k] - q[k]).powi(2)).sum::<f64>().sqrt();
-        1.0 - 2.0 * R.powi(3) / ((5.0f64 / 3.0).sqrt() * d / 2.0).powi(3)
-    };
-    assert!(
-        (o.after.porosity - porosity(&r.last)).abs() < 1e-12,
-        "{o:?}"
-    );
-    assert!(
-        (o.before.porosity - porosity(&r.first)).abs() < 1e-12,
-        "{o:?}"
-    );
-    // head-on, undamped: nothing dissipated, the vibration keeps it all;
-    // residual (the ledger error over the available energy) measured 4.9e-6
-    let b = r.budget;
-    assert!(b.residual.abs() < 2e-5, "{b:?}");
-    assert_eq!(
-        (b.rolling, b.sliding, b.breaking, b.damping),
-        (0.0, 0.0, 0.0, 0.0)
-    );
-    let mut bounce = head_on(1.1 * vc);
-    let r = run_collision(&mut bounce, &settle(), &mut |_| {}).unwrap();
-    let o = &r.outcome;
-    assert!(o.bounced && !o.stuck_without_restructuring, "{o:?}");
-    assert_eq!(o.fragments, vec![1, 1]);
-    let b = r.budget;
-    // measured: residual -2.7e-5, kinetic 0.17355, breaking 0.82648
-    assert!(b.residual.abs() < 1e-4, "{b:?}");
-    // what is left to fly apart: 1 - (v_c / v)^2 of the collision energy
-    // (e^2, restitution of the loop energy) over the available energy
-    let e2 = 1.0 - 1.0 / 1.21;
-    let k0 = 0.5 * (0.5 * ice().grain_mass(R)) * (1.1 * vc) * (1.1 * vc);
-    assert!(
-        (b.kinetic * b.available / k0 / e2 - 1.0).abs() < 1e-3,
-        "{b:?}"
-    );
+    // |residual| bounds, sticking and bouncing: the bound rule's (its fine
+    // step throughout) measured 4.9e-6 and -2.7e-5; the event rule's
+    // measured -1.2e-4 and -5.5e-4: it steps at the period limit while the
+    // pair vibrates, where the leapfrog's energy swings by up to
+    // (omega dt)^2 / 8 = 2e-3 of the vibration's (the bound 1e-3)
+    for (rule, stick_tol, bounce_tol) in [
+        (SpeedRule::Bound, 2e-5, 1e-4),
+        (SpeedRule::Events, 1e-3, 1e-3),
+    ] {
+        let mut stick = head_on_under(0.9 * vc, rule);
+        let r = run_collision(&mut stick, &settle(), &mut |_| {}).unwrap();
+        let o = &r.outcome;
+        assert!(!o.bounced && o.stuck_without_restructuring, "{o:?}");
+        assert_eq!((o.fragments.clone(), o.new_contacts), (vec![2], 1));
+        // two spheres a distance d apart: R_g = d / 2, porosity 1 - 2 r^3 /
+        // (sqrt(5/3) d / 2)^3 (0.0705 touching; the pair vibrates about delta0)
+        let porosity = |f: &Frame| {
+            let (p, q) = (f.grains[0].position, f.grains[1].position);
+            let d = (0..3).map(|k| (p[k] - q[k]).powi(2)).sum::<f64>().sqrt();
+            1.0 - 2.0 * R.powi(3) / ((5.0f64 / 3.0).sqrt() * d / 2.0).powi(3)
+        };
+        assert!(
+            (o.after.porosity - porosity(&r.last)).abs() < 1e-12,
+            "{o:?}"
+        );
+        assert!(
+            (o.before.porosity - porosity(&r.first)).abs() < 1e-12,
+            "{o:?}"
+        );
+        // head-on, undamped: nothing dissipated, the vibration keeps it all
+        let b = r.budget;
+        assert!(b.residual.abs() < stick_tol, "{rule:?} {b:?}");
+        assert_eq!(
+            (b.rolling, b.sliding, b.breaking, b.damping),
+            (0.0, 0.0, 0.0, 0.0)
+        );
+        let mut bounce = head_on_under(1.1 * vc, rule);
+        let r = run_collision(&mut bounce, &settle(), &mut |_| {}).unwrap();
+        let o = &r.outcome;
+        assert!(o.bounced && !o.stuck_without_restructuring, "{o:?}");
+        assert_eq!(o.fragments, vec![1, 1]);
+        let b = r.budget;
+        // measured (bound rule): kinetic 0.17355, breaking 0.82648
+        assert!(b.residual.abs() < bounce_tol, "{rule:?} {b:?}");
+        // what is left to fly apart: 1 - (v_c / v)^2 of the collision energy
+        // (e^2, restitution of the loop energy) over the available energy,
+        // to 1e-3 and the integration error it carries (the residual)
+        let e2 = 1.0 - 1.0 / 1.21;
+        let k0 = 0.5 * (0.5 * ice().grain_mass(R)) * (1.1 * vc) * (1.1 * vc);
+        let carried = b.residual.abs() * b.available / (k0 * e2);
+        assert!(
+            (b.kinetic * b.available / k0 / e2 - 1.0).abs() < 1e-3 + carried,
+            "{rule:?} {b:?}"
+        );
+    }
 }
 
 /// A 10-grain 3D ice BPCA cluster (at the JKR equilibrium overlap) hit by an
@@ -354,7 +371,8 @@ fn cluster_and_monomer(v: f64) -> Simulation {
 /// cluster's contacts, and the fractions of the budget add up to one with
 /// the ledger's share. Measured: slow, largest non-rigid displacement 0.017
 /// radii, bond angle change 0.0095 rad; fast, kinetic 0.789, sliding 0.132,
-/// twisting 0.074, breaking 0.0040, rolling 0.0008, residual -1.9e-6.
+/// twisting 0.074, breaking 0.0040, rolling 0.0008, residual -3.4e-6 (the event
+/// rule; -1.9e-6 with the bound rule).
 #[test]
 fn a_monomer_on_a_3d_cluster_sticks_slow_and_disrupts_fast() {
     let settle = Settle {
@@ -386,7 +404,7 @@ fn a_monomer_on_a_3d_cluster_sticks_slow_and_disrupts_fast() {
     let l = fast.ledger();
     let ledger_share = (l.initial_total - l.total) / b.available;
     assert!((sum + ledger_share - 1.0).abs() < 1e-12, "{b:?}");
-    // residual measured -1.9e-6
+    // residual measured -1.9e-6 with the bound rule, -3.4e-6 with the event rule
     assert!(b.residual.abs() < 1e-5 && b.breaking > 0.0, "{b:?}");
 }
 
@@ -401,35 +419,41 @@ fn a_monomer_on_a_3d_cluster_sticks_slow_and_disrupts_fast() {
 /// the available 8.55e-8 erg (0.67 of that bound), residual 1.1e-9.
 #[test]
 fn a_3d_budget_carries_the_twisting_channel() {
-    let mut s = head_on(0.5 * 1771.5);
-    let u = [1.0 / 3.0, 2.0 / 3.0, 2.0 / 3.0];
-    let mut grains: Vec<GrainState> = (0..2).map(|g| s.grain_state(g)).collect();
-    grains[0].spin = u.map(|c| 1e9 * c);
-    let inits: Vec<GrainInit> = grains
-        .iter()
-        .map(|g| GrainInit {
-            material: 0,
-            radius: g.radius,
-            position: g.position,
-            velocity: g.velocity,
-            spin: g.spin,
-            tag: g.tag,
-        })
-        .collect();
-    s = sim(&inits);
-    let r = run_collision(&mut s, &settle(), &mut |_| {}).unwrap();
-    let (o, b) = (&r.outcome, &r.budget);
-    assert!(!o.bounced, "{o:?}");
-    assert!(b.twisting > 0.01, "{b:?}");
-    let sum = b.kinetic + b.rolling + b.sliding + b.breaking + b.damping + b.twisting;
-    let l = s.ledger();
-    let ledger_share = (l.initial_total - l.total) / b.available;
-    assert!((sum + ledger_share - 1.0).abs() < 1e-12, "{b:?}");
-    // residual measured 1.1e-9
-    assert!(b.residual.abs() < 5e-9, "{b:?}");
-    assert_eq!(b.twisting, l.dissipated.twisting / b.available);
-    let spin_energy = 0.5 * 0.4 * ice().grain_mass(R) * R * R * 1e18;
-    assert!(b.twisting * b.available <= 0.5 * spin_energy, "{b:?}");
+    // |residual| bounds: the bound rule's measured 1.1e-9; the event rule's
+    // measured 3.2e-5 (at the period limit while the pair vibrates, the
+    // leapfrog's energy swings by up to (omega dt)^2 / 8 = 2e-3 of the
+    // vibration's; the bound 1e-3)
+    for (rule, tol) in [(SpeedRule::Bound, 5e-9), (SpeedRule::Events, 1e-3)] {
+        let mut s = head_on(0.5 * 1771.5);
+        let u = [1.0 / 3.0, 2.0 / 3.0, 2.0 / 3.0];
+        let mut grains: Vec<GrainState> = (0..2).map(|g| s.grain_state(g)).collect();
+        grains[0].spin = u.map(|c| 1e9 * c);
+        let inits: Vec<GrainInit> = grains
+            .iter()
+            .map(|g| GrainInit {
+                material: 0,
+                radius: g.radius,
+                position: g.position,
+                velocity: g.velocity,
+                spin: g.spin,
+                tag: g.tag,
+            })
+            .collect();
+        s = sim_under(&inits, rule);
+        let r = run_collision(&mut s, &settle(), &mut |_| {}).unwrap();
+        let (o, b) = (&r.outcome, &r.budget);
+        assert!(!o.bounced, "{o:?}");
+        assert!(b.twisting > 0.01, "{b:?}");
+        let sum = b.kinetic + b.rolling + b.sliding + b.breaking + b.damping + b.twisting;
+        let l = s.ledger();
+        let ledger_share = (l.initial_total - l.total) / b.available;
+        assert!((sum + ledger_share - 1.0).abs() < 1e-12, "{b:?}");
+
+        assert!(b.residual.abs() < tol, "{rule:?} {b:?}");
+        assert_eq!(b.twisting, l.dissipated.twisting / b.available);
+        let spin_energy = 0.5 * 0.4 * ice().grain_mass(R) * R * R * 1e18;
+        assert!(b.twisting * b.available <= 0.5 * spin_energy, "{b:?}");
+    }
 }
 
 /// The 2D head-on collision of the same grains along (0.6, 0.8).

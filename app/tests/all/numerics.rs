@@ -89,6 +89,29 @@ fn head_on_pair(v: f64, gap: f64) -> Vec<GrainInit> {
     ]
 }
 
+/// The event rule is the default step rule: of a scene's `time_step` (so
+/// of `coag run`, `sweep`, `grow`, `coag::api` and Python), of `coag
+/// collide`'s runs, of the plugin's step rule, and of a simulation built
+/// with the default control, whose step it then re-chooses every step.
+#[test]
+fn the_default_step_rule_is_the_event_rule() {
+    use coag::planar::plugin::clock::{Follow, StepRule};
+    assert_eq!(TimeStepControl::default().speed_rule, SpeedRule::Events);
+    assert_eq!(StepRule::default().speed_rule, SpeedRule::Events);
+    let path = crate::common::root().join("scenes/default.ron");
+    let scene = Scene::load(&path).unwrap();
+    assert_eq!(scene.run.time_step.speed_rule, SpeedRule::Events);
+    let tg = coag::collide::TwoGrains::head_on(ice(), 1e-5, 1e-5, 1000.0, ModelOptions::default());
+    assert_eq!(tg.control.speed_rule, SpeedRule::Events);
+    let s = sim(&head_on_pair(3000.0, 20.0), TimeStepControl::default());
+    assert!(
+        matches!(s.adhesion.step_follow(), Follow::Events { .. }),
+        "{:?}",
+        s.adhesion.step_follow()
+    );
+    assert!(s.adhesion.step_varies());
+}
+
 #[test]
 fn event_rule_takes_the_period_limit_away_from_events_and_halves_it_at_them() {
     // two grains at 3000 cm/s (above v_c: they bounce), 20 delta_c apart

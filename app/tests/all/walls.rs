@@ -183,83 +183,94 @@ fn rolling_on_a_flat_below_xi_crit_oscillates_without_loss() {
 /// ledger (with the box's kinetic energy) closes.
 #[test]
 fn grain_stuck_to_a_dynamic_box_conserves_momentum() {
-    let ice = Material::by_name("ice").unwrap();
-    let vc = loop_velocity(&ice, PullOff::Displacement);
-    let b = SurfaceInit {
-        material: 0,
-        shape: SurfaceShape::Cuboid {
-            half_extents: [2.0 * R, 2.0 * R],
-        },
-        position: [0.0, -2.0 * R],
-        angle: 0.0,
-        velocity: [0.0, 0.0],
-        spin: 0.0,
-        fixed: false,
-    };
-    let s = Surroundings {
-        surfaces: vec![b],
-        gravity: [0.0; 2],
-    };
-    let mut g = grain_at(R * 1.001, -0.5 * vc);
-    g.position[0] = 1.3 * R;
-    g.velocity[0] = 0.1 * vc;
-    let mut sim = Simulation::new_in(
-        vec![ice],
-        &[],
-        &[g],
-        &s,
-        ModelOptions::default(),
-        &TimeStepControl::default(),
-    )
-    .unwrap();
-    let momenta = |sim: &Simulation| {
-        let gs = sim.grain_state(0);
-        let (x, th, v, w) = sim.surface_state(0).unwrap();
-        let _ = th;
-        let c = sim.world.colliders[sim.surface_collider(0).unwrap()]
-            .parent()
-            .unwrap();
-        let body = &sim.world.bodies[c];
-        let u = sim.units();
-        let (mb, ib) = (
-            body.mass() * u.mass,
-            body.mass_properties().effective_angular_inertia() * u.mass * u.length * u.length,
-        );
-        let ig = 0.4 * gs.mass * gs.radius * gs.radius;
-        let p = [
-            gs.mass * gs.velocity[0] + mb * v[0],
-            gs.mass * gs.velocity[1] + mb * v[1],
-        ];
-        let cross = |r: [f64; 2], v: [f64; 2]| r[0] * v[1] - r[1] * v[0];
-        let l =
-            gs.mass * cross(gs.position, gs.velocity) + ig * gs.spin + mb * cross(x, v) + ib * w;
-        (p, l, mb * v[0].hypot(v[1]))
-    };
-    let (p0, l0, _) = momenta(&sim);
-    let mut max_err = 0.0f64;
-    for _ in 0..5000 {
-        sim.step().unwrap();
-        max_err = max_err.max(sim.ledger().relative_error.abs());
-    }
-    assert_eq!(sim.wall_contacts(), 1, "sticks");
-    let (p1, l1, pb) = momenta(&sim);
-    let scale = p0[0].hypot(p0[1]);
-    assert!(pb > 0.1 * scale, "the box was pushed");
-    for k in 0..2 {
+    // ledger bounds: the bound rule's measured 4.2e-5 (the deferred,
+    // second-order event corrections); the event rule's measured 4.1e-4, at the
+    // period limit while the grain vibrates on the box, where the
+    // leapfrog's energy swings by up to (omega dt)^2 / 8 = 2e-3 of the
+    // vibration's (the bound 1e-3)
+    for (rule, tol) in [(SpeedRule::Bound, 1e-4), (SpeedRule::Events, 1e-3)] {
+        let ice = Material::by_name("ice").unwrap();
+        let vc = loop_velocity(&ice, PullOff::Displacement);
+        let b = SurfaceInit {
+            material: 0,
+            shape: SurfaceShape::Cuboid {
+                half_extents: [2.0 * R, 2.0 * R],
+            },
+            position: [0.0, -2.0 * R],
+            angle: 0.0,
+            velocity: [0.0, 0.0],
+            spin: 0.0,
+            fixed: false,
+        };
+        let s = Surroundings {
+            surfaces: vec![b],
+            gravity: [0.0; 2],
+        };
+        let mut g = grain_at(R * 1.001, -0.5 * vc);
+        g.position[0] = 1.3 * R;
+        g.velocity[0] = 0.1 * vc;
+        let mut sim = Simulation::new_in(
+            vec![ice],
+            &[],
+            &[g],
+            &s,
+            ModelOptions::default(),
+            &TimeStepControl {
+                speed_rule: rule,
+                ..TimeStepControl::default()
+            },
+        )
+        .unwrap();
+        let momenta = |sim: &Simulation| {
+            let gs = sim.grain_state(0);
+            let (x, th, v, w) = sim.surface_state(0).unwrap();
+            let _ = th;
+            let c = sim.world.colliders[sim.surface_collider(0).unwrap()]
+                .parent()
+                .unwrap();
+            let body = &sim.world.bodies[c];
+            let u = sim.units();
+            let (mb, ib) = (
+                body.mass() * u.mass,
+                body.mass_properties().effective_angular_inertia() * u.mass * u.length * u.length,
+            );
+            let ig = 0.4 * gs.mass * gs.radius * gs.radius;
+            let p = [
+                gs.mass * gs.velocity[0] + mb * v[0],
+                gs.mass * gs.velocity[1] + mb * v[1],
+            ];
+            let cross = |r: [f64; 2], v: [f64; 2]| r[0] * v[1] - r[1] * v[0];
+            let l = gs.mass * cross(gs.position, gs.velocity)
+                + ig * gs.spin
+                + mb * cross(x, v)
+                + ib * w;
+            (p, l, mb * v[0].hypot(v[1]))
+        };
+        let (p0, l0, _) = momenta(&sim);
+        let mut max_err = 0.0f64;
+        for _ in 0..5000 {
+            sim.step().unwrap();
+            max_err = max_err.max(sim.ledger().relative_error.abs());
+        }
+        assert_eq!(sim.wall_contacts(), 1, "sticks");
+        let (p1, l1, pb) = momenta(&sim);
+        let scale = p0[0].hypot(p0[1]);
+        assert!(pb > 0.1 * scale, "the box was pushed");
+        for k in 0..2 {
+            assert!(
+                (p1[k] - p0[k]).abs() < 1e-12 * scale,
+                "momentum {k}: {:e} -> {:e}",
+                p0[k],
+                p1[k]
+            );
+        }
         assert!(
-            (p1[k] - p0[k]).abs() < 1e-12 * scale,
-            "momentum {k}: {:e} -> {:e}",
-            p0[k],
-            p1[k]
+            (l1 - l0).abs() < 1e-12 * scale * R,
+            "angular momentum {l0:e} -> {l1:e}"
         );
+        assert!(sim.ledger().kinetic_surfaces > 0.0);
+        assert!(max_err < tol, "{rule:?} ledger error {max_err:e}");
     }
-    assert!(
-        (l1 - l0).abs() < 1e-12 * scale * R,
-        "angular momentum {l0:e} -> {l1:e}"
-    );
-    assert!(sim.ledger().kinetic_surfaces > 0.0);
-    // 4.2e-5 measured (the deferred, second-order event corrections)
-    assert!(max_err < 1e-4, "ledger error {max_err:e}");
 }
 
 /// A grain dropped on the floor under gravity: the neighbour-list pipeline
