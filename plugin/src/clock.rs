@@ -342,13 +342,19 @@ impl Adhesion {
                 let top = self.clock.plan.by_period;
                 let window = self.event_window();
                 let smallest_dc = self.clock.plan.smallest_dc;
-                let v = speed(
-                    self,
-                    Watch::Events {
-                        window,
-                        smallest_dc,
-                    },
-                );
+                // at the bound rule's level 0 the step is the period limit
+                // whatever the speeds: the pass over the pairs is spared
+                let v = if finest == 0 {
+                    0.0
+                } else {
+                    speed(
+                        self,
+                        Watch::Events {
+                            window,
+                            smallest_dc,
+                        },
+                    )
+                };
                 let p = &mut self.clock.plan;
                 let need = level_step(top, speed_limit(p.smallest_dc, v, p.rule.event_fraction))
                     .min(finest);
