@@ -43,6 +43,25 @@ fn close(a: f64, b: f64, scale: f64, tol: f64) -> bool {
     (a - b).abs() <= tol * scale
 }
 
+/// The central differences, step 1e-13 s, of the displacements `at(t)`.
+fn central<const N: usize>(at: impl Fn(f64) -> [f64; N]) -> [f64; N] {
+    let h = 1e-13;
+    let (ahead, back) = (at(h), at(-h));
+    std::array::from_fn(|k| (ahead[k] - back[k]) / (2.0 * h))
+}
+
+/// Each rate against its central difference `fd`, to 1e-5 of it.
+fn assert_rates<const N: usize>(what: &str, rates: [f64; N], fd: [f64; N]) {
+    for k in 0..N {
+        assert!(
+            close(rates[k], fd[k], fd[k].abs(), 1e-5),
+            "{what} rate {k}: {} {}",
+            rates[k],
+            fd[k]
+        );
+    }
+}
+
 /// Reach within the window as for touch and pull-off: a growing displacement
 /// counts (at rate / critical) when size + rate window >= critical, not
 /// one that falls short, recedes, or cannot slip.
@@ -95,8 +114,7 @@ fn spatial_rates_are_the_derivatives_of_the_stored_displacements() {
         sizes(&m, [e.rolling, e.sliding, e.twisting])
     };
     let g = m.spatial_slip_growth(rel, vrel, [qi, qj], [wi, wj], &ptr);
-    let (h, now) = (1e-13, at(0.0));
-    let (ahead, back) = (at(h), at(-h));
+    let now = at(0.0);
     let sz = [g.rolling.size, g.sliding.size, g.twisting.size];
     for k in 0..3 {
         assert!(
@@ -105,14 +123,10 @@ fn spatial_rates_are_the_derivatives_of_the_stored_displacements() {
             sz[k],
             now[k]
         );
-        let fd = (ahead[k] - back[k]) / (2.0 * h);
-        assert!(fd.abs() > 0.0);
-        assert!(
-            close(rates(&g)[k], fd, fd.abs(), 1e-5),
-            "rate {k}: {} {fd}",
-            rates(&g)[k]
-        );
     }
+    let fd = central(at);
+    assert!(fd.iter().all(|d| d.abs() > 0.0), "{fd:?}");
+    assert_rates("3D", rates(&g), fd);
 }
 
 /// The same in 2D, against [`PairModel::stored_energy`].
@@ -144,23 +158,15 @@ fn planar_rates_are_the_derivatives_of_the_stored_displacements() {
         [s[0], s[1]]
     };
     let g = m.planar_slip_growth(rel, vrel, [rot(ai), rot(aj)], [wi, wj], &ptr);
-    let h = 1e-13;
-    let (now, ahead, back) = (at(0.0), at(h), at(-h));
-    for (k, (size, rate)) in [
-        (g.rolling.size, g.rolling.rate),
-        (g.sliding.size, g.sliding.rate),
-    ]
-    .into_iter()
-    .enumerate()
-    {
+    let now = at(0.0);
+    for (k, size) in [g.rolling.size, g.sliding.size].into_iter().enumerate() {
         assert!(
             close(size, now[k], now[k], 1e-9),
             "size {k}: {size} {}",
             now[k]
         );
-        let fd = (ahead[k] - back[k]) / (2.0 * h);
-        assert!(close(rate, fd, fd.abs(), 1e-5), "rate {k}: {rate} {fd}");
     }
+    assert_rates("2D", [g.rolling.rate, g.sliding.rate], central(at));
 }
 
 /// On a moving, spinning flat (2D and 3D): the rates against the
@@ -202,12 +208,7 @@ fn flat_rates_are_the_derivatives_of_the_stored_displacements() {
     let a = crate::contact::rotate(ptr.anchor, g.rot_j);
     let va = [vs[0] - ws * a[1], vs[1] + ws * a[0]];
     let gr = m.flat_slip_growth(&g, &ptr, [vi, va], [wi, ws]);
-    let h = 1e-13;
-    let (ahead, back) = (at(h), at(-h));
-    for (k, rate) in [gr.rolling.rate, gr.sliding.rate].into_iter().enumerate() {
-        let fd = (ahead[k] - back[k]) / (2.0 * h);
-        assert!(close(rate, fd, fd.abs(), 1e-5), "2D rate {k}: {rate} {fd}");
-    }
+    assert_rates("2D", [gr.rolling.rate, gr.sliding.rate], central(at));
 
     // 3D: a half-space with free side +z in its frame, the surface turned
     let m = PairModel::flat(&ice(r, r), r, &constant_k(false)).with_twisting(&ice(r, r), true);
@@ -254,16 +255,9 @@ fn flat_rates_are_the_derivatives_of_the_stored_displacements() {
     let anchor = g.origin + g.rot_j * ptr.anchor;
     let va = vs + ws.cross(anchor - xw1);
     let gr = m.flat_spatial_slip_growth(&g, &ptr, [vi, va], [wi, ws]);
-    let (ahead, back) = (at(h), at(-h));
-    for k in 0..3 {
-        let fd = (ahead[k] - back[k]) / (2.0 * h);
-        assert!(fd.abs() > 0.0);
-        assert!(
-            close(rates(&gr)[k], fd, fd.abs(), 1e-5),
-            "3D rate {k}: {} {fd}",
-            rates(&gr)[k]
-        );
-    }
+    let fd = central(at);
+    assert!(fd.iter().all(|d| d.abs() > 0.0), "{fd:?}");
+    assert_rates("3D", rates(&gr), fd);
 }
 
 /// The critical displacements are where the 3D kernel slips: each channel
