@@ -278,7 +278,8 @@ fn settle() -> Settle {
 /// Below the loop-energy velocity (1771.5 cm/s displacement-controlled,
 /// tests/dim3.rs) two grains stick, above it they bounce; the budget closes
 /// (the ledger's |error| < 1e-3 of the issue; each residual is asserted
-/// at about four times what it measured, so that a regression shows).
+/// at about four times what it measured, at most the issue's 1e-3, so that
+/// a regression shows).
 #[test]
 fn two_grains_3d_stick_below_and_bounce_above_the_critical_velocity() {
     let vc = 1771.5;
@@ -286,10 +287,10 @@ fn two_grains_3d_stick_below_and_bounce_above_the_critical_velocity() {
     // step throughout) measured 4.9e-6 and -2.7e-5; the event rule's
     // measured -1.2e-4 and -5.5e-4: it steps at the period limit while the
     // pair vibrates, where the leapfrog's energy swings by up to
-    // (omega dt)^2 / 8 = 2e-3 of the vibration's (the issue's bound 1e-3)
+    // (omega dt)^2 / 8 = 2e-3 of the vibration's
     for (rule, stick_tol, bounce_tol) in [
         (SpeedRule::Bound, 2e-5, 1e-4),
-        (SpeedRule::Events, 1e-3, 1e-3),
+        (SpeedRule::Events, 5e-4, 1e-3),
     ] {
         let mut stick = head_on_under(0.9 * vc, rule);
         let r = run_collision(&mut stick, &settle(), &mut |_| {}).unwrap();
@@ -328,10 +329,21 @@ fn two_grains_3d_stick_below_and_bounce_above_the_critical_velocity() {
         assert!(b.residual.abs() < bounce_tol, "{rule:?} {b:?}");
         // what is left to fly apart: 1 - (v_c / v)^2 of the collision energy
         // (e^2, restitution of the loop energy) over the available energy,
-        // to 1e-3 and the integration error it carries (the residual)
+        // to 1e-3; under the event rule also the integration error it
+        // carries (the residual), which the bound rule's fine step has not
         let e2 = 1.0 - 1.0 / 1.21;
         let k0 = 0.5 * (0.5 * ice().grain_mass(R)) * (1.1 * vc) * (1.1 * vc);
-        let carried = b.residual.abs() * b.available / (k0 * e2);
+        let carried = match rule {
+            SpeedRule::Bound => 0.0,
+            SpeedRule::Events => b.residual.abs() * b.available / (k0 * e2),
+        };
+        // the breaking takes the loop energy, (v_c / v)^2 of it, under both
+        // rules (measured 4.2e-5 above it under both)
+        let loop_share = 1.0 - e2;
+        assert!(
+            (b.breaking * b.available / k0 / loop_share - 1.0).abs() < 2e-4,
+            "{rule:?} {b:?}"
+        );
         assert!(
             (b.kinetic * b.available / k0 / e2 - 1.0).abs() < 1e-3 + carried,
             "{rule:?} {b:?}"
@@ -419,11 +431,11 @@ fn a_monomer_on_a_3d_cluster_sticks_slow_and_disrupts_fast() {
 /// the available 8.55e-8 erg (0.67 of that bound), residual 1.1e-9.
 #[test]
 fn a_3d_budget_carries_the_twisting_channel() {
-    // |residual| bounds: the bound rule's measured 1.1e-9; the event rule's
-    // measured 3.2e-5 (at the period limit while the pair vibrates, the
-    // leapfrog's energy swings by up to (omega dt)^2 / 8 = 2e-3 of the
-    // vibration's; the issue's bound 1e-3)
-    for (rule, tol) in [(SpeedRule::Bound, 5e-9), (SpeedRule::Events, 1e-3)] {
+    // |residual| bounds, about four times what each rule measured: the bound
+    // rule's 1.1e-9; the event rule's 3.2e-5 (at the period limit while
+    // the pair vibrates, the leapfrog's energy swings by up to
+    // (omega dt)^2 / 8 = 2e-3 of the vibration's)
+    for (rule, tol) in [(SpeedRule::Bound, 5e-9), (SpeedRule::Events, 1.5e-4)] {
         let mut s = head_on(0.5 * 1771.5);
         let u = [1.0 / 3.0, 2.0 / 3.0, 2.0 / 3.0];
         let mut grains: Vec<GrainState> = (0..2).map(|g| s.grain_state(g)).collect();
