@@ -13,6 +13,11 @@
 //! Below [`threshold`] contacts (or grains), or on one thread, the step
 //! stays serial: the threads would cost more than they save, and the bits
 //! are the same either way.
+//!
+//! Step from a thread of the pool (inside `rayon::scope` or
+//! `ThreadPool::install`), as `coag run` does: from outside it, every
+//! parallel part of every step is handed to the pool and waits for a
+//! wake-up (a 3000-grain world stepped 20 % slower on 2 threads).
 
 use super::contacts::{prefetch, PREFETCH_AHEAD, PREFETCH_GRAINS};
 use super::evaluation::{add_dissipated, add_stored, PairCtx, PairEval};

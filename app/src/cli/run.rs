@@ -51,23 +51,29 @@ pub fn run_cmd(args: Args) -> CliResult {
     // the preparing bar until the run starts, then the run's
     let mut preparing = Some(PrepareBar::new(!args.json));
     let mut running: Option<RunBar> = None;
-    let out = api::run(
-        &options,
-        &mut |p| match p {
-            Progress::Preparing { stage, fraction } => {
-                if let Some(b) = &mut preparing {
-                    b.update(stage, fraction);
+    // the run on a thread of the pool: each step's parallel parts are then
+    // split from inside it (one thread works on, the others steal) instead
+    // of being handed to it from outside at every step, which costs a
+    // wake-up each (20 % of a 2-thread run of 3000 grains)
+    let out = rayon::scope(|_| {
+        api::run(
+            &options,
+            &mut |p| match p {
+                Progress::Preparing { stage, fraction } => {
+                    if let Some(b) = &mut preparing {
+                        b.update(stage, fraction);
+                    }
                 }
-            }
-            Progress::Running { fraction } => {
-                preparing = None;
-                running
-                    .get_or_insert_with(|| RunBar::new(!args.json))
-                    .set(fraction);
-            }
-        },
-        Stop::NEVER,
-    );
+                Progress::Running { fraction } => {
+                    preparing = None;
+                    running
+                        .get_or_insert_with(|| RunBar::new(!args.json))
+                        .set(fraction);
+                }
+            },
+            Stop::NEVER,
+        )
+    });
     drop(preparing);
     if let Some(b) = &running {
         b.finish();
