@@ -150,32 +150,7 @@ impl<V: Point> AggregateOf<V> {
     /// Connected components of the contact graph, each sorted, ordered by
     /// their smallest grain index.
     pub fn components(&self, rel_tol: f64) -> Vec<Vec<usize>> {
-        let n = self.len();
-        let mut parent: Vec<usize> = (0..n).collect();
-        fn root(p: &mut [usize], mut i: usize) -> usize {
-            while p[i] != i {
-                p[i] = p[p[i]];
-                i = p[i];
-            }
-            i
-        }
-        for (i, j) in self.contacts(rel_tol) {
-            let (a, b) = (root(&mut parent, i), root(&mut parent, j));
-            if a != b {
-                parent[a.max(b)] = a.min(b);
-            }
-        }
-        let mut index: HashMap<usize, usize> = HashMap::default();
-        let mut out: Vec<Vec<usize>> = Vec::new();
-        for i in 0..n {
-            let r = root(&mut parent, i);
-            let k = *index.entry(r).or_insert_with(|| {
-                out.push(Vec::new());
-                out.len() - 1
-            });
-            out[k].push(i);
-        }
-        out
+        components_of(self.len(), &self.contacts(rel_tol))
     }
 
     /// Radius of gyration of the grain centres, mass ~ r^3 (cm):
@@ -211,14 +186,15 @@ impl Aggregate3 {
 
     /// All statistics at the contact tolerance `rel_tol`.
     pub fn stats(&self, rel_tol: f64) -> ShapeStats3 {
-        let contacts = self.contacts(rel_tol).len();
+        let pairs = self.contacts(rel_tol);
+        let contacts = pairs.len();
         ShapeStats3 {
             grains: self.len(),
             contacts,
             mean_coordination: mean_coordination(contacts, self.len()),
             radius_of_gyration: self.radius_of_gyration(),
             filling_factor: self.filling_factor(),
-            components: self.components(rel_tol).len(),
+            components: components_of(self.len(), &pairs).len(),
         }
     }
 }
@@ -260,7 +236,8 @@ impl Aggregate {
 
     /// All statistics at the contact tolerance `rel_tol`.
     pub fn stats(&self, rel_tol: f64) -> ShapeStats {
-        let contacts = self.contacts(rel_tol).len();
+        let pairs = self.contacts(rel_tol);
+        let contacts = pairs.len();
         ShapeStats {
             grains: self.len(),
             contacts,
@@ -268,7 +245,7 @@ impl Aggregate {
             radius_of_gyration: self.radius_of_gyration(),
             porosity: self.porosity(),
             porosity_gyration: self.porosity_gyration(),
-            components: self.components(rel_tol).len(),
+            components: components_of(self.len(), &pairs).len(),
         }
     }
 }
@@ -283,6 +260,36 @@ pub fn fractal_dimension(points: &[(usize, f64)]) -> f64 {
     let sxy: f64 = x.iter().zip(&y).map(|(a, b)| (a - mx) * (b - my)).sum();
     let sxx: f64 = x.iter().map(|a| (a - mx).powi(2)).sum();
     sxy / sxx
+}
+
+/// Connected components of the graph of `n` grains and the `contacts`
+/// between them ([`AggregateOf::components`]).
+fn components_of(n: usize, contacts: &[(usize, usize)]) -> Vec<Vec<usize>> {
+    let mut parent: Vec<usize> = (0..n).collect();
+    fn root(p: &mut [usize], mut i: usize) -> usize {
+        while p[i] != i {
+            p[i] = p[p[i]];
+            i = p[i];
+        }
+        i
+    }
+    for &(i, j) in contacts {
+        let (a, b) = (root(&mut parent, i), root(&mut parent, j));
+        if a != b {
+            parent[a.max(b)] = a.min(b);
+        }
+    }
+    let mut index: HashMap<usize, usize> = HashMap::default();
+    let mut out: Vec<Vec<usize>> = Vec::new();
+    for i in 0..n {
+        let r = root(&mut parent, i);
+        let k = *index.entry(r).or_insert_with(|| {
+            out.push(Vec::new());
+            out.len() - 1
+        });
+        out[k].push(i);
+    }
+    out
 }
 
 /// 2 contacts / grains; 0 for no grains.
