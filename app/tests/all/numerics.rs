@@ -2,6 +2,7 @@
 
 use coag::contact::ModelOptions;
 use coag::convergence::{fit_order, StudyOptions};
+use coag::critical_energy::{Convention, CriticalEnergies, DEFAULT_XI_CRIT};
 use coag::material::Material;
 use coag::planar::convergence::{study, Setup};
 use coag::planar::scene::Prepare;
@@ -216,6 +217,41 @@ fn event_rule_is_never_finer_than_the_bound_rule() {
             (q.position, q.velocity, q.spin)
         );
     }
+}
+
+/// A restructuring impact followed through its ring-down keeps the ledger
+/// within the event rule's bound, 1e-3 of the impact's kinetic energy
+/// (docs/numerics.md, "The hold"): a monomer at 2000 cm/s onto the
+/// outermost grain of a 40-grain 3D BPCA, 5e-7 s. With the hold of 32 this
+/// one reached 2.7e-3 (the step's changes, not its size); with 128, 7.5e-4.
+#[test]
+fn a_restructuring_ring_down_keeps_the_ledger_within_its_bound() {
+    let text = r#"(
+        dimension: 3,
+        bodies: [
+            Aggregate((material: "ice", generator: Bpca(n: 40, sizes: Single(radius: 1e-5), seed: 4))),
+            Impactor((projectile: Grain(material: "ice", radius: 1e-5), target: 0, speed: 2000.0, aim: Outermost)),
+        ],
+        run: (duration: 5e-7, snapshots: 0, ledger_every: 100, output: None),
+    )"#;
+    let s = Scene::from_ron(text, None).unwrap();
+    let control = s.run_control_at(0);
+    assert_eq!(control.time_step.speed_rule, SpeedRule::Events);
+    let r = spatial::scene::resolve_at(&s, None, 0).unwrap();
+    let out = spatial::run::run(&r, &control, &mut |_| {}).unwrap();
+    let e = &out.summary;
+    // eq. (15): E_roll of two 0.1 um ice grains (reduced radius 5e-6 cm)
+    let e_roll =
+        CriticalEnergies::like_grains(&ice(), 5e-6, DEFAULT_XI_CRIT, Convention::Equations)
+            .unwrap()
+            .E_roll;
+    let rolled = e.energy.dissipated.rolling / e_roll;
+    assert!(rolled > 2.0, "the impact restructures: {rolled} E_roll");
+    assert!(
+        e.max_ledger_error < 1e-3,
+        "ledger {:e} over the ring-down",
+        e.max_ledger_error
+    );
 }
 
 #[test]
