@@ -129,9 +129,7 @@ where
         let stop = Stop::on(&flag);
         s.spawn(move || {
             // the receiver may have gone on a signal: nothing to tell then
-            // on a thread of rayon's pool, so that a step's parallel parts
-            // are split from inside it, as in `coag run`
-            let _ = tx.send(rayon::scope(|_| f(stop)));
+            let _ = tx.send(f(stop));
         });
         loop {
             match wait_released(py, rx) {
