@@ -42,6 +42,7 @@
 use super::hull::convex_hull_area;
 use super::space::{dot, sub, Point};
 use super::{distance, Aggregate, Aggregate3, AggregateOf, GrainOf};
+use crate::GrainId;
 use rustc_hash::FxHashMap as HashMap;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
@@ -150,7 +151,12 @@ impl<V: Point> AggregateOf<V> {
     /// Connected components of the contact graph, each sorted, ordered by
     /// their smallest grain index.
     pub fn components(&self, rel_tol: f64) -> Vec<Vec<usize>> {
-        components_of(self.len(), &self.contacts(rel_tol))
+        let mut parts = components_of(self.len(), &self.contacts(rel_tol));
+        parts.sort_unstable_by_key(|c| c[0]);
+        parts
+            .into_iter()
+            .map(|c| c.into_iter().map(|g| g as usize).collect())
+            .collect()
     }
 
     /// Radius of gyration of the grain centres, mass ~ r^3 (cm):
@@ -262,34 +268,11 @@ pub fn fractal_dimension(points: &[(usize, f64)]) -> f64 {
     sxy / sxx
 }
 
-/// Connected components of the graph of `n` grains and the `contacts`
-/// between them ([`AggregateOf::components`]).
-fn components_of(n: usize, contacts: &[(usize, usize)]) -> Vec<Vec<usize>> {
-    let mut parent: Vec<usize> = (0..n).collect();
-    fn root(p: &mut [usize], mut i: usize) -> usize {
-        while p[i] != i {
-            p[i] = p[p[i]];
-            i = p[i];
-        }
-        i
-    }
-    for &(i, j) in contacts {
-        let (a, b) = (root(&mut parent, i), root(&mut parent, j));
-        if a != b {
-            parent[a.max(b)] = a.min(b);
-        }
-    }
-    let mut index: HashMap<usize, usize> = HashMap::default();
-    let mut out: Vec<Vec<usize>> = Vec::new();
-    for i in 0..n {
-        let r = root(&mut parent, i);
-        let k = *index.entry(r).or_insert_with(|| {
-            out.push(Vec::new());
-            out.len() - 1
-        });
-        out[k].push(i);
-    }
-    out
+/// The connected components ([`crate::run::fragments`], each sorted) of `n`
+/// grains linked by `contacts`.
+fn components_of(n: usize, contacts: &[(usize, usize)]) -> Vec<Vec<GrainId>> {
+    let pairs = contacts.iter().map(|&(i, j)| (i as GrainId, j as GrainId));
+    crate::run::fragments(n, pairs)
 }
 
 /// 2 contacts / grains; 0 for no grains.
