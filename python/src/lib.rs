@@ -129,7 +129,9 @@ where
         let stop = Stop::on(&flag);
         s.spawn(move || {
             // the receiver may have gone on a signal: nothing to tell then
-            let _ = tx.send(f(stop));
+            // on a thread of rayon's pool, so that a step's parallel parts
+            // are split from inside it, as in `coag run`
+            let _ = tx.send(rayon::scope(|_| f(stop)));
         });
         loop {
             match wait_released(py, rx) {
