@@ -2,7 +2,7 @@
 //! prepared once (aggregates generated and relaxed), run at each speed of its
 //! sweep; and the recipe inputs (section 4.7) of that collision. A scene
 //! with a `grid` is a growth study over speed x impact parameter x seed
-//! ([`coag_scene::grid`], [`grid`]). Compiled once per dimension
+//! ([`coag_scene::grid`], `grid`). Compiled once per dimension
 //! (`crate::experiment` is the 2D one).
 
 mod grid;

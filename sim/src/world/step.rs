@@ -85,8 +85,8 @@ impl Simulation {
     }
 
     /// One step: the symplectic Euler step with the forces of the current
-    /// state (made by the plugin with the neighbour-list [`Pipeline`], by
-    /// rapier's `PhysicsPipeline::step` with [`Pipeline::Rapier`]), then the
+    /// state (made by the plugin with the neighbour-list [`Pipeline`](super::Pipeline), by
+    /// rapier's `PhysicsPipeline::step` with [`Pipeline::Rapier`](super::Pipeline::Rapier)), then the
     /// contact forces of the new state (ready for the next step). Rapier's
     /// bodies are up to date when it returns.
     ///
@@ -151,7 +151,7 @@ impl Simulation {
     }
 
     /// Runs of rapier's collision pipeline so far (one per neighbour-list
-    /// rebuild; every step with [`Pipeline::Rapier`]).
+    /// rebuild; every step with [`Pipeline::Rapier`](super::Pipeline::Rapier)).
     pub fn collision_detections(&self) -> u64 {
         if self.adhesion.skin().is_some() {
             self.adhesion.neighbour_rebuilds()
