@@ -4,6 +4,7 @@ of coag's benchmark against LAMMPS (issue 12, item 8; docs/lammps.md).
 
   granular.py bench --xyz FILE            time LAMMPS on an aggregate coag wrote
   granular.py bench --generate 1000       ... on the stand-in 3D BPCA cluster
+  granular.py bench --xyz FILE --dimension 2   ... on a 2D aggregate (z = 0; twisting none)
   granular.py generate 1000 --out F.xyz   write the stand-in as extended XYZ
   granular.py critical                    critical sticking velocity of a pair
   granular.py springs                     LAMMPS's springs of one bonded pair
@@ -20,11 +21,13 @@ import os
 import sys
 import time
 
+import numpy as np
+
 os.environ.setdefault("OMP_NUM_THREADS", "1")
 
 import aggregate  # noqa: E402
 import params  # noqa: E402
-from system import classes_of, count_contacts, energies, new_lammps, reset_peak_rss, rss_kib, setup, v_rel_max  # noqa: E402
+from system import classes_of, count_contacts, energies, new_lammps, reset_peak_rss, rss_kib, setup, state, v_rel_max  # noqa: E402
 
 
 def materials_options(q):
@@ -78,6 +81,8 @@ def cmd_bench(args):
                 sys.exit(f"bench: {args.xyz}: field 'material' (or 'species'): {e}")
         source = args.xyz
     else:
+        if args.dimension == 2:
+            sys.exit("bench: --dimension 2 needs --xyz FILE (the stand-in generator is 3D)")
         t0 = time.perf_counter()
         try:
             grains = grow(args, args.generate)
@@ -88,6 +93,7 @@ def cmd_bench(args):
         if args.write_xyz:
             aggregate.write_xyz(args.write_xyz, grains, f"seed={args.seed} scene={args.scene}")
     n = len(grains)
+    twisting = args.twisting or ("marshall" if args.dimension == 3 else "none")
     _, classes = classes_of(grains)
     auto, t_min, limit = params.coag_step(classes, v_rel_max(grains))
     dt = args.dt if args.dt else auto
@@ -96,10 +102,14 @@ def cmd_bench(args):
     rss_before = rss_kib("VmRSS")
     lmp = new_lammps()
     rss_lib = rss_kib("VmRSS")
-    cmds = setup(lmp, grains, dt, args.xi_crit, args.twisting, skin)
+    try:
+        cmds = setup(lmp, grains, dt, args.xi_crit, twisting, skin, args.dimension)
+    except ValueError as e:
+        sys.exit(f"bench: {source}: {e}")
     lmp.command("run 0")  # builds neighbour lists and contact histories
     contacts = count_contacts(lmp)
     energies_start = energies(lmp)
+    x_start = state(lmp, n)[0]
     if args.warmup:
         lmp.command(f"run {args.warmup}")
     peak_reset = reset_peak_rss()
@@ -109,7 +119,12 @@ def cmd_bench(args):
     peak = rss_kib("VmHWM")
     contacts_end = count_contacts(lmp)
     energies_end = energies(lmp)
+    x_end, v_end, w_end = state(lmp, n)
     lmp.close()
+    moved = np.linalg.norm(x_end - x_start, axis=1)
+    if args.write_final:
+        final = aggregate.Grains(grains.species, x_end, grains.radius, v_end, w_end, grains.tag, grains.body)
+        aggregate.write_xyz(args.write_final, final, f"steps={args.warmup + args.steps}")
 
     # CPU time of this (one-thread) process: on a shared machine the wall
     # time also counts the time other processes held the core
@@ -117,11 +132,16 @@ def cmd_bench(args):
     out = {
         "source": source,
         "lammps": "2025.7.22 (PyPI wheel), serial, OMP_NUM_THREADS=" + os.environ["OMP_NUM_THREADS"],
+        "dimension": args.dimension,
+        "twisting": twisting,
         "grains": n,
         "contacts_start": contacts,
         "contacts_end": contacts_end,
         "kinetic_erg_start_end": [energies_start[0], energies_end[0]],
         "rotational_erg_start_end": [energies_start[1], energies_end[1]],
+        # over the warm-up and timed steps, from the start
+        "displacement_rms_cm": float(np.sqrt(np.mean(moved**2))),
+        "displacement_max_cm": float(moved.max()),
         "time_step_s": dt,
         "coag_automatic_step_s": auto,
         "coag_step_limit": limit,
@@ -146,8 +166,11 @@ def cmd_bench(args):
     else:
         print(f"LAMMPS {out['lammps']}: {source}")
         print(f"  {n} grains, {contacts} contacts at the start, {contacts_end} at the end")
+        print(f"  {args.dimension}D, twisting {twisting}")
         print(f"  kinetic energy {energies_start[0]:.3e} -> {energies_end[0]:.3e} erg, "
               f"rotational {energies_start[1]:.3e} -> {energies_end[1]:.3e} erg")
+        print(f"  displacement after {args.warmup + args.steps} steps: rms {out['displacement_rms_cm']:.3e} cm, "
+              f"max {out['displacement_max_cm']:.3e} cm")
         print(f"  step {dt:.4e} s (coag's automatic step {auto:.4e} s, {limit} limit; "
               f"T_min {t_min:.4e} s)")
         print(f"  {args.steps} steps in {cpu:.3f} s CPU ({wall:.3f} s wall, {100 * cpu / wall:.0f} % of a core): "
@@ -169,7 +192,8 @@ def main(argv=None):
         q.add_argument("--xi-crit", type=float, default=params.DEFAULT_XI_CRIT,
                        help="critical rolling displacement (cm), default 1e-8")
         q.add_argument("--twisting", default="marshall", choices=["marshall", "sds", "none"],
-                       help="LAMMPS twisting model (sds: coag's spring and M_crit)")
+                       help="LAMMPS twisting model (sds: coag's spring and M_crit); "
+                            "bench --dimension 2: none (the default there, and the only one allowed)")
         materials_options(q)
 
     def stand_in(q):
@@ -194,9 +218,14 @@ def main(argv=None):
     b.add_argument("--warmup", type=int, default=10)
     b.add_argument("--dt", type=float, help="time step (s); default coag's automatic step")
     b.add_argument("--skin", type=float, default=0.1, help="neighbour skin in smallest radii")
+    b.add_argument("--dimension", type=int, default=3, choices=[2, 3],
+                   help="2: dimension 2, z periodic, fix enforce2d, twisting none; "
+                        "the grains are spheres (sphere mass and inertia) with z = 0")
+    b.add_argument("--write-final", metavar="FILE",
+                   help="write the final centres and velocities as extended XYZ (coag's format)")
     b.add_argument("--json", action="store_true")
     common(b)
-    b.set_defaults(func=cmd_bench)
+    b.set_defaults(func=cmd_bench, twisting=None)  # marshall in 3D, none in 2D
 
     import crosscheck  # noqa: E402 (after the bench parser: its subcommands follow)
 

@@ -49,10 +49,15 @@ def classes_of(grains):
     return types, classes
 
 
-def write_data(path, grains, types, ntypes):
-    """A LAMMPS data file for atom_style sphere (id type diameter density x y z)."""
+def write_data(path, grains, types, ntypes, dimension=3):
+    """A LAMMPS data file for atom_style sphere (id type diameter density x y z).
+    In 2D (all z = 0) the box is -4 r_max to 4 r_max in z, periodic there (as
+    LAMMPS requires in 2D): thicker than the pair cutoff, so no grain meets a
+    periodic image of another."""
     lo = grains.pos.min(axis=0) - 4.0 * grains.radius.max()
     hi = grains.pos.max(axis=0) + 4.0 * grains.radius.max()
+    if dimension == 2:
+        lo[2], hi[2] = -4.0 * grains.radius.max(), 4.0 * grains.radius.max()
     with open(path, "w") as f:
         f.write("coag grains\n\n")
         f.write(f"{len(grains)} atoms\n{ntypes} atom types\n")
@@ -92,16 +97,34 @@ def v_rel_max(grains):
     return 2.0 * dv + (np.linalg.norm(grains.omega, axis=1) * grains.radius).max()
 
 
-def setup(lmp, grains, dt, xi_crit, twisting, skin):
-    """Builds the LAMMPS system; returns the commands issued."""
+def setup(lmp, grains, dt, xi_crit, twisting, skin, dimension=3):
+    """Builds the LAMMPS system; returns the commands issued.
+
+    dimension 2: the grains are spheres whose centres move in the plane z = 0
+    (coag's 2D grains): `dimension 2`, z periodic (LAMMPS requires it in 2D),
+    `fix enforce2d` (no z force or velocity; the torques of in-plane contacts
+    are along z). The data file's density is per volume in 2D as in 3D
+    (LAMMPS 2025.7.22 sets the mass 4/3 pi r^3 rho), and fix nve/sphere
+    without its `disc` keyword takes I = 2/5 m r^2: sphere mass and inertia,
+    as coag's 2D grains have."""
+    if dimension not in (2, 3):
+        raise ValueError(f"dimension: expected 2 or 3, got {dimension}")
+    if dimension == 2:
+        if np.any(grains.pos[:, 2] != 0.0) or np.any(grains.velo[:, 2] != 0.0):
+            raise ValueError("dimension 2: every grain needs z = 0 and v_z = 0")
+        if np.any(grains.omega[:, :2] != 0.0):
+            raise ValueError("dimension 2: every grain's spin must be along z")
+        if twisting != "none":
+            raise ValueError(f"dimension 2: no twisting in the plane (--twisting none), got '{twisting}'")
     types, classes = classes_of(grains)
     with tempfile.TemporaryDirectory() as tmp:
         data = os.path.join(tmp, "grains.data")
-        write_data(data, grains, types, len(classes))
+        write_data(data, grains, types, len(classes), dimension)
         cmds = [
             "units cgs",
-            "dimension 3",
-            "boundary m m m",  # shrink-wrapped, never below the data file's box
+            f"dimension {dimension}",
+            # shrink-wrapped, never below the data file's box; in 2D z periodic
+            "boundary m m m" if dimension == 3 else "boundary m m p",
             "atom_style sphere",
             "atom_modify map array",
             "comm_modify vel yes",
@@ -110,6 +133,7 @@ def setup(lmp, grains, dt, xi_crit, twisting, skin):
             f"neighbor {skin:.17g} bin",
             "neigh_modify delay 0 every 1 check yes",
             "fix integrate all nve/sphere",
+            *(["fix planar all enforce2d"] if dimension == 2 else []),
             f"timestep {dt:.17g}",
             "thermo 0",
         ]
@@ -129,8 +153,6 @@ def count_contacts(lmp):
     return int(round(total / 2))
 
 
-
-
 def energies(lmp):
     """(translational, rotational) kinetic energy of all grains now (erg)."""
     lmp.command("compute eke all ke")
@@ -140,3 +162,14 @@ def energies(lmp):
     lmp.command("uncompute eke")
     lmp.command("uncompute erot")
     return out
+
+
+def state(lmp, n):
+    """(centres, velocities, spins) now, each (n, 3) and ordered by atom id (cgs)."""
+    order = np.asarray(lmp.numpy.extract_atom("id")[:n]) - 1
+    out = []
+    for name in ("x", "v", "omega"):
+        a = np.empty((n, 3))
+        a[order] = np.array(lmp.numpy.extract_atom(name)[:n])
+        out.append(a)
+    return tuple(out)
