@@ -431,12 +431,12 @@ fn a_monomer_on_a_3d_cluster_sticks_slow_and_disrupts_fast() {
 /// the available 8.55e-8 erg (0.67 of that bound), residual 1.1e-9.
 #[test]
 fn a_3d_budget_carries_the_twisting_channel() {
-    // |residual| bounds, about four times what each rule measured when they
-    // were set: the bound rule's 1.1e-9; the event rule's 3.2e-5 with the
-    // hold of 32, now 1.9e-5 with 128 (at the period limit while the pair
-    // vibrates, the leapfrog's energy swings by up to (omega dt)^2 / 8 =
-    // 2e-3 of the vibration's)
-    for (rule, tol) in [(SpeedRule::Bound, 5e-9), (SpeedRule::Events, 1.5e-4)] {
+    // |residual| bounds, about four times what each rule measures: the
+    // bound rule's 1.1e-9; the event rule's 1.9e-5 with the hold of 128
+    // (3.2e-5 with 32; at the period limit while the pair vibrates, the
+    // leapfrog's energy swings by up to (omega dt)^2 / 8 = 2e-3 of the
+    // vibration's)
+    for (rule, tol) in [(SpeedRule::Bound, 5e-9), (SpeedRule::Events, 8e-5)] {
         let mut s = head_on(0.5 * 1771.5);
         let u = [1.0 / 3.0, 2.0 / 3.0, 2.0 / 3.0];
         let mut grains: Vec<GrainState> = (0..2).map(|g| s.grain_state(g)).collect();
