@@ -275,19 +275,13 @@ macro_rules! children {
                 }
             }
             // how far the grains moved from the start (to compare with LAMMPS)
-            let moved2: Vec<f64> = states
+            let moved: Vec<f64> = states
                 .iter()
                 .zip(&grains)
-                .map(|(st, g)| {
-                    st.position
-                        .iter()
-                        .zip(&g.position)
-                        .map(|(a, b)| (a - b) * (a - b))
-                        .sum()
-                })
+                .map(|(st, g)| coag::aggregate::distance(st.position, g.position))
                 .collect();
-            let moved_max = moved2.iter().fold(0.0_f64, |m, d| m.max(*d)).sqrt();
-            let moved_rms = (moved2.iter().sum::<f64>() / n as f64).sqrt();
+            let moved_max = moved.iter().fold(0.0_f64, |m, d| m.max(*d));
+            let moved_rms = (moved.iter().map(|d| d * d).sum::<f64>() / n as f64).sqrt();
             Ok(serde_json::json!({
                 "source": xyz.display().to_string(),
                 "dimension": $dim,
@@ -641,121 +635,88 @@ fn print_rapier_share(xyz: &Path, dim: u8) -> Result<(), String> {
     Ok(())
 }
 
+/// The benchmark at `n` grains in dimension `dim`: coag's BPCA, then
+/// `rounds` rounds of coag's step against LAMMPS's (in 3D with `twisting
+/// marshall` and `sds`, the 2x target judged against `sds`; in 2D with
+/// `twisting none`), alternating so that both see the same load.
 fn bench(py: &Path, n: usize, rounds: usize, dim: u8) -> Result<(), String> {
-    if dim == 2 {
-        return bench_planar(py, n, rounds);
-    }
+    let (stem, variants, target): (&str, &[&str], usize) = if dim == 2 {
+        ("coag_bpca2d", &["none"], 0)
+    } else {
+        ("coag_bpca", &["marshall", "sds"], 1)
+    };
     let dir = repo().join("out/lammps");
     std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
-    let xyz = dir.join(format!("coag_bpca_{n}.xyz"));
-    write_aggregate(n, &xyz, 3)?;
+    let xyz = dir.join(format!("{stem}_{n}.xyz"));
+    write_aggregate(n, &xyz, dim)?;
     let steps = steps_for(n);
-    let (mut coag, mut marshall, mut sds) = (Vec::new(), Vec::new(), Vec::new());
+    let mut coag = Vec::new();
+    let mut lammps: Vec<Vec<Run>> = vec![Vec::new(); variants.len()];
     for round in 0..rounds {
-        eprintln!("N = {n}, round {}", round + 1);
+        eprintln!("N = {n} ({dim}D), round {}", round + 1);
         // coag first: LAMMPS then runs at coag's step
-        let c = coag_run(&xyz, steps, 3)?;
-        let m = lammps_run(py, &xyz, steps, Some(c.dt), "marshall", 3)?;
-        let s = lammps_run(py, &xyz, steps, Some(c.dt), "sds", 3)?;
-        eprintln!(
-            "  LAMMPS: {:.1} (marshall), {:.1} (sds) ns per grain-step; sds / coag {:.2}",
-            m.s_per_step / m.grains * 1e9,
-            s.s_per_step / s.grains * 1e9,
-            s.s_per_step / c.s_per_step
-        );
+        let c = coag_run(&xyz, steps, dim)?;
+        for (v, runs) in variants.iter().zip(&mut lammps) {
+            let l = lammps_run(py, &xyz, steps, Some(c.dt), v, dim)?;
+            eprintln!(
+                "  LAMMPS ({v}): {:.1} ns per grain-step; LAMMPS / coag {:.2}",
+                l.s_per_step / l.grains * 1e9,
+                l.s_per_step / c.s_per_step
+            );
+            runs.push(l);
+        }
         coag.push(c);
-        marshall.push(m);
-        sds.push(s);
     }
     // the ratio within each round (both codes under the same load), beside
     // the ratio of the medians
-    let (paired, lo, hi) = paired_ratios(&sds, &coag);
+    let (paired, lo, hi) = paired_ratios(&lammps[target], &coag);
     println!(
-        "N = {n} ({}, {steps} steps, median of {rounds} rounds, CPU time)",
+        "N = {n}, {dim}D ({}, {steps} steps, median of {rounds} rounds, CPU time)",
         xyz.display()
     );
-    let (c, m, s) = (median(coag), median(marshall), median(sds));
-    print_row("coag 3D", &c);
-    print_row("LAMMPS twisting marshall", &m);
-    print_row("LAMMPS twisting sds", &s);
-    for (name, l) in [("marshall", &m), ("sds", &s)] {
-        if l.grains != c.grains || l.contacts != c.contacts {
+    let c = median(coag);
+    let ls: Vec<Run> = lammps.into_iter().map(median).collect();
+    print_row(&format!("coag {dim}D"), &c);
+    for (v, l) in variants.iter().zip(&ls) {
+        print_row(&format!("LAMMPS {dim}D twisting {v}"), l);
+    }
+    if dim == 2 {
+        // the same system: the same grains, contacts and step, and after
+        // the steps the same kinetic energies and displacements
+        for (name, r) in [("coag", &c), ("LAMMPS", &ls[0])] {
             println!(
-                "  note: LAMMPS ({name}) starts with {} grains and {} contacts, coag with {} and {}",
-                l.grains, l.contacts, c.grains, c.contacts
+                "  {name:6} after {} steps: {} contacts, kinetic {:.4e} translational + {:.4e} rotational erg, rms displacement {:.4e} cm",
+                steps as u64 + WARMUP,
+                r.end.contacts,
+                r.end.kinetic_translational,
+                r.end.kinetic_rotational,
+                r.end.moved_rms
             );
         }
     }
+    for (v, l) in variants.iter().zip(&ls) {
+        if l.grains != c.grains || l.contacts != c.contacts || l.dt != c.dt {
+            println!(
+                "  note: LAMMPS ({v}) starts with {} grains, {} contacts and a step of {:e} s, coag with {}, {} and {:e} s",
+                l.grains, l.contacts, l.dt, c.grains, c.contacts, c.dt
+            );
+        }
+        println!(
+            "  ratio LAMMPS ({v}) / coag: {:.2}{}",
+            l.s_per_step / c.s_per_step,
+            if std::ptr::eq(l, &ls[target]) {
+                " (the target: at least 2)"
+            } else {
+                ""
+            }
+        );
+    }
     println!(
-        "  ratio LAMMPS / coag: {:.2} (marshall), {:.2} (sds; the target: at least 2)",
-        m.s_per_step / c.s_per_step,
-        s.s_per_step / c.s_per_step
-    );
-    println!(
-        "  ratio sds / coag within each round: median {:.2}, from {lo:.2} to {hi:.2}",
+        "  ratio LAMMPS ({}) / coag within each round: median {:.2}, from {lo:.2} to {hi:.2}",
+        variants[target],
         median_of(paired)
     );
-    print_rapier_share(&xyz, 3)
-}
-
-/// The 2D benchmark: coag's planar BPCA, coag's 2D step against LAMMPS in
-/// 2D (`twisting none`), rounds alternating as in 3D, with the check that
-/// both ran the same system (contacts, step, kinetic energies, displacement).
-fn bench_planar(py: &Path, n: usize, rounds: usize) -> Result<(), String> {
-    let dir = repo().join("out/lammps");
-    std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
-    let xyz = dir.join(format!("coag_bpca2d_{n}.xyz"));
-    write_aggregate(n, &xyz, 2)?;
-    let steps = steps_for(n);
-    let (mut coag, mut lammps) = (Vec::new(), Vec::new());
-    for round in 0..rounds {
-        eprintln!("N = {n} (2D), round {}", round + 1);
-        // coag first: LAMMPS then runs at coag's step
-        let c = coag_run(&xyz, steps, 2)?;
-        let l = lammps_run(py, &xyz, steps, Some(c.dt), "none", 2)?;
-        eprintln!(
-            "  LAMMPS: {:.1} ns per grain-step; LAMMPS / coag {:.2}",
-            l.s_per_step / l.grains * 1e9,
-            l.s_per_step / c.s_per_step
-        );
-        coag.push(c);
-        lammps.push(l);
-    }
-    let (paired, lo, hi) = paired_ratios(&lammps, &coag);
-    println!(
-        "N = {n}, 2D ({}, {steps} steps, median of {rounds} rounds, CPU time)",
-        xyz.display()
-    );
-    let (c, l) = (median(coag), median(lammps));
-    print_row("coag 2D", &c);
-    print_row("LAMMPS 2D twisting none", &l);
-    // the same system: the same grains, contacts and step, and after the
-    // steps the same kinetic energies and displacements
-    for (name, r) in [("coag", &c), ("LAMMPS", &l)] {
-        println!(
-            "  {name:6} after {} steps: {} contacts, kinetic {:.4e} translational + {:.4e} rotational erg, rms displacement {:.4e} cm",
-            steps as u64 + WARMUP,
-            r.end.contacts,
-            r.end.kinetic_translational,
-            r.end.kinetic_rotational,
-            r.end.moved_rms
-        );
-    }
-    if l.grains != c.grains || l.contacts != c.contacts || l.dt != c.dt {
-        println!(
-            "  note: LAMMPS starts with {} grains, {} contacts and a step of {:e} s, coag with {}, {} and {:e} s",
-            l.grains, l.contacts, l.dt, c.grains, c.contacts, c.dt
-        );
-    }
-    println!(
-        "  ratio LAMMPS / coag: {:.2} (the target: at least 2)",
-        l.s_per_step / c.s_per_step
-    );
-    println!(
-        "  ratio LAMMPS / coag within each round: median {:.2}, from {lo:.2} to {hi:.2}",
-        median_of(paired)
-    );
-    print_rapier_share(&xyz, 2)
+    print_rapier_share(&xyz, dim)
 }
 
 /// Takes `--dim D` (2 or 3; default 3) out of `args`, wherever it is.
