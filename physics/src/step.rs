@@ -42,11 +42,11 @@ pub const EVENT_FRACTION: f64 = 0.1;
 /// limit: a pair is near an event if it reaches it within this many such
 /// steps at its current speed.
 pub const EVENT_LOOKAHEAD: f64 = 4.0;
-/// How long the event rule waits, with every level allowing a longer step,
-/// before the step doubles: this many steps of the period limit (2.56
-/// shortest periods), that is `EVENT_HOLD` 2^k steps at level k. Each
-/// change of the step moves the leapfrog's conserved energy, so a shorter
-/// hold is a larger ledger error (docs/numerics.md, "The hold").
+/// How long the event rule waits by default, with every level allowing a
+/// longer step, before the step doubles: this many steps of the period
+/// limit (2.56 shortest periods), that is `EVENT_HOLD` 2^k steps at level
+/// k. Each change of the step moves the leapfrog's conserved energy, so a
+/// shorter hold is a larger ledger error (docs/numerics.md, "The hold").
 pub const EVENT_HOLD: u64 = 128;
 /// Most halvings of the period limit the event rule makes.
 pub const MAX_LEVEL: u32 = 40;

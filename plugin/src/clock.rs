@@ -20,13 +20,16 @@ use crate::step::{OVERLAP_FRACTION, STEPS_PER_PERIOD};
 /// steps per shortest contact period, and per step at most
 /// `event_fraction` of the smallest delta_c crossed by a pair near a
 /// contact event (the event rule) or `overlap_fraction` by the fastest
-/// relative speed (the bound rule and the adaptive step; [`crate::step`]).
+/// relative speed (the bound rule and the adaptive step; [`crate::step`]);
+/// the event rule doubles its step after `event_hold` period-limited steps
+/// of time in a row that allow it ([`EVENT_HOLD`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct StepRule {
     pub steps_per_period: f64,
     pub overlap_fraction: f64,
     pub speed_rule: SpeedRule,
     pub event_fraction: f64,
+    pub event_hold: u64,
 }
 
 impl Default for StepRule {
@@ -36,6 +39,7 @@ impl Default for StepRule {
             overlap_fraction: OVERLAP_FRACTION,
             speed_rule: SpeedRule::default(),
             event_fraction: EVENT_FRACTION,
+            event_hold: EVENT_HOLD,
         }
     }
 }
@@ -319,8 +323,8 @@ impl Adhesion {
     /// fewest halvings that keep event_fraction delta_c per step at the
     /// fastest speed `v` of a pair within [`EVENT_LOOKAHEAD`] period-limited
     /// steps of an event, at most the bound rule's level (k grows at once
-    /// and falls by one after [`EVENT_HOLD`] period-limited steps of time,
-    /// EVENT_HOLD 2^k steps, in a row that allow it); else the planned one;
+    /// and falls by one after `event_hold` period-limited steps of time,
+    /// event_hold 2^k steps, in a row that allow it); else the planned one;
     /// clipped to land on the horizon. `speed(self, watch)` gives `v`. The
     /// coming step becomes it.
     pub fn next_step(&mut self, speed: impl FnOnce(&Adhesion, Watch) -> f64) -> f64 {
@@ -360,7 +364,7 @@ impl Adhesion {
                     .min(finest);
                 let (level, hold) = if need >= level {
                     (need, 0)
-                } else if hold + 1 >= EVENT_HOLD << level {
+                } else if hold + 1 >= p.rule.event_hold.saturating_mul(1 << level) {
                     (level - 1, 0)
                 } else {
                     (level, hold + 1)

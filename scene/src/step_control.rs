@@ -30,6 +30,12 @@ pub struct TimeStepControl {
     /// Largest fraction of the smallest delta_c that a pair near a contact
     /// event may cross in one step of the `events` rule. Default 0.1.
     pub event_fraction: f64,
+    /// Period-limited steps of time in a row that must allow a longer step
+    /// before the `events` rule doubles its step. Default 128; every change
+    /// of the step moves the leapfrog's energy, so a longer hold keeps a
+    /// long ring-down's ledger lower at the cost of steps
+    /// (docs/numerics.md, "The hold").
+    pub event_hold: u64,
     /// A user-forced step (s), used instead of the automatic one if it resolves
     /// the contacts (at least 10 steps per period, at most half a delta_c per step).
     pub fixed: Option<f64>,
@@ -78,6 +84,7 @@ impl Default for TimeStepControl {
             speed_rule: SpeedRule::default(),
             overlap_fraction: OVERLAP_FRACTION,
             event_fraction: EVENT_FRACTION,
+            event_hold: EVENT_HOLD,
             fixed: None,
             adaptive: false,
             scheme: Scheme::SymplecticEuler,
@@ -104,6 +111,6 @@ pub enum Scheme {
 /// Minimum steps per period and maximum crossing fraction a forced step
 /// must respect, and the automatic step's defaults ([`coag_physics::step`]).
 pub use coag_physics::step::{
-    SpeedRule, ADAPTIVE_GROWTH, EVENT_FRACTION, MAX_OVERLAP_FRACTION, MIN_STEPS_PER_PERIOD,
-    OVERLAP_FRACTION, STEPS_PER_PERIOD,
+    SpeedRule, ADAPTIVE_GROWTH, EVENT_FRACTION, EVENT_HOLD, MAX_OVERLAP_FRACTION,
+    MIN_STEPS_PER_PERIOD, OVERLAP_FRACTION, STEPS_PER_PERIOD,
 };

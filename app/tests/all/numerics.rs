@@ -185,6 +185,53 @@ fn event_rule_takes_the_period_limit_away_from_events_and_halves_it_at_them() {
     assert_eq!(s.steps(), again.steps());
 }
 
+/// `time_step.event_hold` is the event rule's hold: with 512 every doubling
+/// of the step of the bouncing pair comes after at least 512 steps of the
+/// period limit at the finer level, where the default of 128 doubles the
+/// step sooner; a hold of 0 is refused, naming the field.
+#[test]
+fn the_event_hold_is_the_scenes() {
+    let g = head_on_pair(3000.0, 20.0);
+    let top = |s: &Simulation| s.adhesion.shortest_period().unwrap() * s.units().time / 50.0;
+    // the time at the finer level before each doubling, in period-limited steps
+    let holds = |hold: u64| {
+        let mut s = sim(
+            &g,
+            TimeStepControl {
+                event_hold: hold,
+                ..TimeStepControl::default()
+            },
+        );
+        let (top, mut held, mut run) = (top(&s), Vec::new(), 0.0);
+        let mut prev = s.time_step();
+        while s.time() < 4e-8 {
+            s.step().unwrap();
+            let dt = s.time_step();
+            run += prev / top;
+            if dt > prev {
+                held.push(run);
+            }
+            if dt != prev {
+                run = 0.0;
+            }
+            prev = dt;
+        }
+        held
+    };
+    let (default, long) = (holds(128), holds(512));
+    assert!(!default.is_empty() && !long.is_empty());
+    assert!(
+        default.iter().all(|&h| h >= 128.0 * (1.0 - 1e-9)),
+        "{default:?}"
+    );
+    assert!(long.iter().all(|&h| h >= 512.0 * (1.0 - 1e-9)), "{long:?}");
+    assert!(default.iter().any(|&h| h < 512.0), "{default:?}");
+    let mut scene = Scene::load(&crate::common::root().join("scenes/default.ron")).unwrap();
+    scene.run.time_step.event_hold = 0;
+    let e = scene.prepare(None).map(|_| ()).unwrap_err();
+    assert!(e.to_string().contains("run.time_step.event_hold"), "{e}");
+}
+
 /// The event rule never steps finer than the bound rule: where the bound
 /// step is the period limit (a monomer at 50 cm/s onto a 10-grain cluster,
 /// hit off centre) the rolling spring about to slip does not halve it, and

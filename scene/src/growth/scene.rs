@@ -258,6 +258,9 @@ impl GrowthScene {
         positive("time_step.steps_per_period", t.steps_per_period)?;
         positive("time_step.overlap_fraction", t.overlap_fraction)?;
         positive("time_step.event_fraction", t.event_fraction)?;
+        if t.event_hold == 0 {
+            return Err(err("time_step.event_hold", "must be at least 1".into()));
+        }
         if let Some(dt) = t.fixed {
             positive("time_step.fixed", dt)?;
         }

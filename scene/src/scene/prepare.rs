@@ -139,6 +139,9 @@ impl<'a> Preparation<'a> {
         positive(r.time_step.overlap_fraction)
             .map_err(|e| err("run.time_step.overlap_fraction", e))?;
         positive(r.time_step.event_fraction).map_err(|e| err("run.time_step.event_fraction", e))?;
+        if r.time_step.event_hold == 0 {
+            return Err(err("run.time_step.event_hold", "must be at least 1".into()));
+        }
         if let Some(dt) = r.time_step.fixed {
             positive(dt).map_err(|e| err("run.time_step.fixed", e))?;
         }

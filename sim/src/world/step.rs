@@ -248,6 +248,7 @@ pub fn plan_steps(
         overlap_fraction: control.overlap_fraction,
         speed_rule: control.speed_rule,
         event_fraction: control.event_fraction,
+        event_hold: control.event_hold,
     };
     let t_unit = adhesion.units().time;
     let forced = control.fixed.map(|dt_s| dt_s / t_unit);
