@@ -326,7 +326,7 @@ impl Growing {
         let initial: HashSet<(GrainId, GrainId)> = bonded_pairs(sim).collect();
         let dissipated_before = sim.ledger().dissipated;
         let reference = shot.energy + shot.crit.fc_delta_c();
-        let (finish, duration, steps) = settle_impact(sim, &scene.settle, &present, reference)?;
+        let settling = settle_impact(sim, &scene.settle, &present, reference)?;
         let after = frame_of(sim, &present);
         let dissipated = difference(sim.ledger().dissipated, dissipated_before);
 
@@ -391,9 +391,10 @@ impl Growing {
             porosity_hit_and_stick: shot.porosity_hit_and_stick,
             porosity_after,
             compaction: shot.porosity_hit_and_stick - porosity_after,
-            finish,
-            duration,
-            steps,
+            finish: settling.finish,
+            duration: settling.duration,
+            steps: settling.steps,
+            ledger_error: settling.ledger_error,
             dissipated,
             cooling_steps,
             cooling_energy,
@@ -413,6 +414,7 @@ impl Growing {
             })
             .collect();
         contacts.sort_unstable();
+        let max_ledger_error = impacts.iter().map(|i| i.ledger_error).fold(0.0, f64::max);
         GrowthRunOf {
             label: run.label.clone(),
             velocity: run.velocity,
@@ -424,6 +426,7 @@ impl Growing {
             lost: self.lost,
             simulated_time: sim.time(),
             steps: sim.steps(),
+            max_ledger_error,
             wall_seconds: clock.elapsed().as_secs_f64(),
         }
     }

@@ -17,6 +17,11 @@ use crate::common::{coag, coag_env};
 
 /// `n` ice monomers of 0.1 micron in 3D, one run per speed (cm/s).
 fn setup(n: usize, seed: u64, speeds: &[f64]) -> GrowthSetup {
+    setup_with(n, seed, speeds, "")
+}
+
+/// [`setup`] with more fields of the scene (`extra`, RON).
+fn setup_with(n: usize, seed: u64, speeds: &[f64], extra: &str) -> GrowthSetup {
     let runs: Vec<String> = speeds
         .iter()
         .map(|v| format!("(label: \"v{v}\", velocity: Low({v:?}))"))
@@ -31,6 +36,7 @@ fn setup(n: usize, seed: u64, speeds: &[f64]) -> GrowthSetup {
         runs: [{}],
         physics: (rolling: true, sliding: true, pull_off: displacement),
         settle: (max_duration: 1e-7),
+        {extra}
     )"#,
         runs.join(", ")
     );
@@ -136,6 +142,36 @@ fn low_velocity_3d_growth_is_hit_and_stick() {
         reference.porosity
     );
     assert!(agree >= 2, "{agree}");
+}
+
+/// Every impact reports its energy ledger: at the default step (50 per
+/// contact period) the largest error of a low-velocity growth, where the
+/// snap-in of each new contact rings down undamped, is below 1e-3 of the
+/// impact's energy (collision energy plus F_c delta_c), and it grows as
+/// dt^2, the order of the leapfrog, when the step is doubled (ratio 4;
+/// 4.3 over the 99 impacts of `bpca3d.ron`'s slow run, docs/numerics.md).
+#[test]
+fn a_growths_ledger_is_below_1e_3_and_grows_as_dt_squared() {
+    let max_error = |extra: &str| {
+        let runs = grow_all(&setup_with(12, 5, &[10.0], extra), &|_, _| {}).unwrap();
+        let run = &runs[0];
+        let largest = run
+            .impacts
+            .iter()
+            .map(|i| i.ledger_error)
+            .fold(0.0, f64::max);
+        assert_eq!(run.max_ledger_error, largest);
+        assert!(run.impacts.iter().all(|i| i.ledger_error > 0.0));
+        largest
+    };
+    let fine = max_error("");
+    let coarse = max_error("time_step: (steps_per_period: 25),");
+    println!("ledger: {fine:.3e} at 50 steps per period, {coarse:.3e} at 25");
+    assert!(fine < 1e-3, "{fine:e}");
+    assert!(
+        (3.0..5.5).contains(&(coarse / fine)),
+        "{coarse:e} / {fine:e}"
+    );
 }
 
 /// Grains moving rigidly (translation V plus rotation w about an arbitrary

@@ -59,9 +59,11 @@
 //! largest non-rigid displacement of the old grains, and the porosity before,
 //! after, and for hit-and-stick placement on the same aggregate (their
 //! difference, [`ImpactRecord::compaction`], is what the impact's
-//! restructuring did to the porosity). Per run ([`GrowthRun`]): the final
+//! restructuring did to the porosity), and the largest error of the energy
+//! ledger over the impact ([`ImpactRecord::ledger_error`]). Per run ([`GrowthRun`]): the final
 //! aggregate with its bonded contacts, both 2D porosities
-//! ([`crate::aggregate::stats`]).
+//! ([`crate::aggregate::stats`]) and the largest ledger error of its
+//! impacts.
 //!
 //! # In 3D
 //! A scene with `dimension: 3` grows spheres in space
@@ -84,21 +86,25 @@
 //! 2.91 (generator 2.88; Kozasa et al. 1992: 3) over N = 64 - 4096
 //! (`examples/growth3d_bpca.rs`).
 //!
-//! | seed | run | filling factor | contacts | restructured impacts |
-//! |---|---|---|---|---|
-//! | 1 | hit and stick (plan BPCA, at delta0) | 0.153 | 99 | - |
-//! | 1 | low velocity, 10 cm/s (E = 1.9e-4 E_roll) | 0.142 | 101 | 0 |
-//! | 1 | 20 m/s (E = 3.8 - 7.6 E_roll) | 0.159 | 183 | 32 of 99 |
+//! | seed | run | filling factor | contacts | restructured impacts | steps |
+//! |---|---|---|---|---|---|
+//! | 1 | hit and stick (plan BPCA, at delta0) | 0.153 | 99 | - | - |
+//! | 1 | low velocity, 10 cm/s (E = 1e-4 E_roll) | 0.141 | 102 | 2 of 99 | 4.63 M |
+//! | 1 | 20 m/s (E = 3.8 - 7.6 E_roll), the scene's event rule (hold 256) | 0.297 | 180 | 31 of 99 | 5.51 M |
+//! | 1 | 20 m/s, the bound rule | 0.186 | 188 | 42 of 99 | 40.4 M |
 //!
 //! At 10 cm/s, as in 2D, no contact broke and every grain stayed on the
 //! grain it first touched; two grains rolled into a second one; the snap-in
-//! of each new contact dissipates about 2e-9 erg by rolling (1e4 times the
-//! impact energy, below F_c delta_c), whose small displacements make later
-//! lines hit other grains than in the BPCA of the same sequence (55 of its
-//! 99 contacts differ at the end). At 20 m/s no contact broke either; the
-//! projectiles rolled into 84 further contacts, and 5 contacts formed
-//! between old grains. One seed only: the differences of the filling
-//! factors above are not shown to exceed the scatter between aggregates.
+//! of each new contact rings down through rolling slips (the impact energy
+//! is 1/4000 of F_c delta_c), whose small displacements make later lines
+//! hit other grains than in the BPCA of the same sequence. At 20 m/s no
+//! contact broke either; the projectiles rolled into 71 (bound rule: 72)
+//! further contacts, and 10 (17) contacts formed between old grains. The
+//! sequence of restructuring impacts is chaotic: one seed's filling factor
+//! moves by 0.1 with the step rule, and over 16 seeds the porosity under
+//! the bound rule is 0.717 +- 0.044, under the event rule (hold 128, 20
+//! seeds) 0.709 +- 0.041, paired difference -0.008 +- 0.014
+//! (docs/numerics.md, "Growth").
 //!
 //! # Determinism
 //! The plan is drawn from ChaCha8 streams of the seed; the simulation is
@@ -270,6 +276,16 @@ pub struct ImpactRecord {
     /// Simulated time of the impact (s) and steps.
     pub duration: f64,
     pub steps: u64,
+    /// Largest error of the energy ledger over the impact, |initial total -
+    /// total| from where the grain was added, read at every check of the
+    /// settling (200 steps), relative to the settling's reference energy:
+    /// the collision energy plus F_c delta_c of the first contact, what the
+    /// impact and the snap-in put into motion. (At 10 cm/s the snap-in is
+    /// thousands of times the collision energy; the ledger's usual measure,
+    /// relative to the kinetic energy, would weigh its ring-down against
+    /// the collision alone.)
+    #[serde(default)]
+    pub ledger_error: f64,
     /// Energy dissipated during the impact, by channel (erg).
     pub dissipated: Dissipated,
     /// Cooling steps and the energy they removed (erg).
@@ -299,6 +315,9 @@ pub struct GrowthRunOf<V> {
     /// Simulated time and steps, impacts and cooling included.
     pub simulated_time: f64,
     pub steps: u64,
+    /// The largest [`ImpactRecord::ledger_error`] of the run.
+    #[serde(default)]
+    pub max_ledger_error: f64,
     /// Wall-clock time (s); the only field that is not reproducible.
     pub wall_seconds: f64,
 }

@@ -318,9 +318,16 @@ pub fn text<V>(result: &GrowthResultOf<V>) -> String {
         );
         let _ = writeln!(
             s,
-            "  simulated {:.3e} s in {} steps, {:.0} s wall",
-            run.simulated_time, run.steps, run.wall_seconds
+            "  simulated {:.3e} s in {} steps, {:.0} s wall; largest ledger error {:.1e} of an impact's energy",
+            run.simulated_time, run.steps, run.wall_seconds, run.max_ledger_error
         );
+        let over = run.impacts.iter().filter(|i| i.ledger_error > 1e-3).count();
+        if over > 0 {
+            let _ = writeln!(
+                s,
+                "  the ledger passed 1e-3 in {over} impacts: a longer time_step.event_hold (256) or speed_rule: bound keeps it lower (docs/numerics.md, \"The hold\")"
+            );
+        }
         let _ = writeln!(
             s,
             "  {:>15} {:>7} {:>7} {:>6} {:>10} {:>10} {:>10} {:>6} {:>6} {:>13}",

@@ -16,14 +16,25 @@ use coag_scene::outcome::{Finish, Settle};
 use coag_scene::run::fragments;
 use std::collections::HashSet;
 
-/// Steps until the impact is over ([`coag_scene::growth`], step 3); returns why, the
-/// simulated time and the steps taken.
+/// How an impact ended ([`settle_impact`]).
+pub(super) struct Settling {
+    pub(super) finish: Finish,
+    /// Simulated time (s) and steps.
+    pub(super) duration: f64,
+    pub(super) steps: u64,
+    /// [`coag_scene::growth::ImpactRecord::ledger_error`].
+    pub(super) ledger_error: f64,
+}
+
+/// Steps until the impact is over ([`coag_scene::growth`], step 3), from a
+/// ledger based where the grain was added; `reference` (erg) is the
+/// collision energy plus F_c delta_c of the first contact.
 pub(super) fn settle_impact(
     sim: &mut Simulation,
     settle: &Settle,
     present: &[GrainId],
     reference: f64,
-) -> Result<(Finish, f64, u64), SimError> {
+) -> Result<Settling, SimError> {
     let t0 = sim.time();
     let s0 = sim.steps();
     let made0 = sim.adhesion.contacts_made();
@@ -40,8 +51,11 @@ pub(super) fn settle_impact(
     };
     let mut start = mark(sim);
     let check_every = 200;
+    let mut ledger_error: f64 = 0.0;
     let finish = loop {
         sim.step_n(check_every)?;
+        let l = sim.ledger();
+        ledger_error = ledger_error.max((l.initial_total - l.total).abs() / reference);
         let t = sim.time() - t0;
         if t >= settle.max_duration {
             break Finish::TimeLimit;
@@ -64,7 +78,12 @@ pub(super) fn settle_impact(
             start = now;
         }
     };
-    Ok((finish, sim.time() - t0, sim.steps() - s0))
+    Ok(Settling {
+        finish,
+        duration: sim.time() - t0,
+        steps: sim.steps() - s0,
+        ledger_error,
+    })
 }
 
 /// At least two fragments among `present`, and every fragment but the
