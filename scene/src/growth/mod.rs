@@ -150,12 +150,16 @@
 //! | seed | run | hull | gyration | contacts |
 //! |---|---|---|---|---|
 //! | 19 | hit and stick (BPCA, no physics) | 64.4 % | 67.1 % | 305 |
-//! | 19 | low velocity | 64.2 % | 66.1 % | 316 |
-//! | 19 | turbulent | 55.6 % | 49.6 % | 377 |
-//! | 19 | turbulent, [`PairForm::LessCoupled`] | 56.7 % | 51.5 % | 398 |
-//! | 20 | hit and stick | 57.6 % | 58.2 % | 304 |
-//! | 20 | low velocity | 59.6 % | 56.6 % | 316 |
-//! | 20 | turbulent | 52.6 % | 52.6 % | 373 |
+//! | 19 | low velocity | 64.4 % | 65.4 % | 311 |
+//! | 19 | turbulent (the scene's hold of 256) | 52.6 % | 53.7 % | 386 |
+//! | 19 | turbulent, the hold of 128 | 55.5 % | 46.9 % | 386 |
+//!
+//! An earlier version of the code gave, for seed 19, 64.2 %,
+//! 66.1 % and 316 contacts at low velocity, 55.6 %, 49.6 % and 377 turbulent,
+//! and 56.7 %, 51.5 % and 398 with [`PairForm::LessCoupled`]; for seed 20
+//! 57.6 %, 58.2 % and 304 (hit and stick), 59.6 %, 56.6 % and 316 (low
+//! velocity), 52.6 %, 52.6 % and 373 (turbulent). The paragraph below is
+//! about those runs.
 //!
 //! Over 8 seeds, BPCA of this distribution has a hull porosity of 62 +- 2 %
 //! at 300 grains (66 % at 1000). No grain bounced or was lost (the less
@@ -173,8 +177,11 @@
 //! small samples). These runs are chaotic: a change of the arithmetic at the
 //! rounding level (e.g. another JKR inversion) gives other aggregates with
 //! the same statistics (an earlier version gave 62.8 % and 53.8 % for seed 19).
-//! Wall time, one core per run on two cores: 2 and 2.4 min (seed 19), 1.9
-//! and 2.3 min (seed 20), 3.2 min (less coupled); 1.1e7 - 1.6e7 steps per run.
+//! Wall time then, one core per run on two cores: 2 and 2.4 min (seed 19),
+//! 1.9 and 2.3 min (seed 20), 3.2 min (less coupled); 1.1e7 - 1.6e7 steps
+//! per run. Now (seed 19, one core of a shared machine): 7.2 and 10.7 min,
+//! 1.09e7 and 1.28e7 steps; the largest ledger error of an impact 2.0e-4
+//! and 5.6e-4.
 
 pub mod plan;
 pub mod report;
