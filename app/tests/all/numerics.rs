@@ -155,18 +155,9 @@ fn event_rule_takes_the_period_limit_away_from_events_and_halves_it_at_them() {
     assert!(broke <= 0.1 * dc / (0.5 * v), "break {broke:e}");
     // the step grows by one level at a time, after EVENT_HOLD steps of the
     // period limit in a row at the finer level (the shrinks are at once)
-    let mut run = 0;
-    for w in steps.windows(2) {
-        run += 1;
-        if w[1] > w[0] {
-            assert_eq!(w[1], 2.0 * w[0]);
-            let held = run as f64 * w[0];
-            let hold = coag::planar::plugin::step::EVENT_HOLD as f64 * top;
-            assert!(held >= hold * (1.0 - 1e-9), "{held:e} < {hold:e}");
-        }
-        if w[1] != w[0] {
-            run = 0;
-        }
+    let hold = coag::planar::plugin::step::EVENT_HOLD as f64;
+    for held in held_before_doubling(&steps, top) {
+        assert!(held >= hold * (1.0 - 1e-9), "{held} < {hold}");
     }
     // far from both events the period limit, before and after
     assert!(steps.iter().take(400).any(|&dt| dt == top));
@@ -185,6 +176,24 @@ fn event_rule_takes_the_period_limit_away_from_events_and_halves_it_at_them() {
     assert_eq!(s.steps(), again.steps());
 }
 
+/// How long each level of the event rule's `steps` lasted before the step
+/// doubled, in steps of the period limit `top`; every growth of the step
+/// is a doubling (the shrinks are at once).
+fn held_before_doubling(steps: &[f64], top: f64) -> Vec<f64> {
+    let (mut held, mut run) = (Vec::new(), 0.0);
+    for w in steps.windows(2) {
+        run += w[0] / top;
+        if w[1] > w[0] {
+            assert_eq!(w[1], 2.0 * w[0]);
+            held.push(run);
+        }
+        if w[1] != w[0] {
+            run = 0.0;
+        }
+    }
+    held
+}
+
 /// `time_step.event_hold` is the event rule's hold: with 512 every doubling
 /// of the step of the bouncing pair comes after at least 512 steps of the
 /// period limit at the finer level, where the default of 128 doubles the
@@ -192,8 +201,6 @@ fn event_rule_takes_the_period_limit_away_from_events_and_halves_it_at_them() {
 #[test]
 fn the_event_hold_is_the_scenes() {
     let g = head_on_pair(3000.0, 20.0);
-    let top = |s: &Simulation| s.adhesion.shortest_period().unwrap() * s.units().time / 50.0;
-    // the time at the finer level before each doubling, in period-limited steps
     let holds = |hold: u64| {
         let mut s = sim(
             &g,
@@ -202,21 +209,13 @@ fn the_event_hold_is_the_scenes() {
                 ..TimeStepControl::default()
             },
         );
-        let (top, mut held, mut run) = (top(&s), Vec::new(), 0.0);
-        let mut prev = s.time_step();
+        let top = s.adhesion.shortest_period().unwrap() * s.units().time / 50.0;
+        let mut steps = Vec::new();
         while s.time() < 4e-8 {
+            steps.push(s.time_step());
             s.step().unwrap();
-            let dt = s.time_step();
-            run += prev / top;
-            if dt > prev {
-                held.push(run);
-            }
-            if dt != prev {
-                run = 0.0;
-            }
-            prev = dt;
         }
-        held
+        held_before_doubling(&steps, top)
     };
     let (default, long) = (holds(128), holds(512));
     assert!(!default.is_empty() && !long.is_empty());
