@@ -93,6 +93,26 @@ impl Default for TimeStepControl {
     }
 }
 
+impl TimeStepControl {
+    /// The first field out of range, named within the control
+    /// (`steps_per_period`, `event_hold`, ...), and why; the pipeline is
+    /// not checked here.
+    pub fn check(&self) -> Result<(), (&'static str, String)> {
+        let positive =
+            |field, v: f64| crate::scene::checks::positive(v).map_err(|reason| (field, reason));
+        positive("steps_per_period", self.steps_per_period)?;
+        positive("overlap_fraction", self.overlap_fraction)?;
+        positive("event_fraction", self.event_fraction)?;
+        if self.event_hold == 0 {
+            return Err(("event_hold", "must be at least 1".into()));
+        }
+        if let Some(dt) = self.fixed {
+            positive("fixed", dt)?;
+        }
+        Ok(())
+    }
+}
+
 /// Integration scheme. Both are rapier's kick-drift step; they differ in
 /// what the given and reported velocities mean.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]

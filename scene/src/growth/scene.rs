@@ -254,16 +254,9 @@ impl GrowthScene {
         if c.check_every == 0 {
             return Err(err("cooling.check_every", "must be at least 1".into()));
         }
-        let t = &self.time_step;
-        positive("time_step.steps_per_period", t.steps_per_period)?;
-        positive("time_step.overlap_fraction", t.overlap_fraction)?;
-        positive("time_step.event_fraction", t.event_fraction)?;
-        if t.event_hold == 0 {
-            return Err(err("time_step.event_hold", "must be at least 1".into()));
-        }
-        if let Some(dt) = t.fixed {
-            positive("time_step.fixed", dt)?;
-        }
+        self.time_step
+            .check()
+            .map_err(|(f, why)| err(&format!("time_step.{f}"), why))?;
         positive("start_gap", self.start_gap)?;
         let sizes = d.sizes();
         let plan = ImpactPlan::new(self.n_grains, &sizes, self.seed)

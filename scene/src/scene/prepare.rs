@@ -134,17 +134,9 @@ impl<'a> Preparation<'a> {
         }
         let r = &self.scene.run;
         positive(r.duration).map_err(|e| err("run.duration", e))?;
-        positive(r.time_step.steps_per_period)
-            .map_err(|e| err("run.time_step.steps_per_period", e))?;
-        positive(r.time_step.overlap_fraction)
-            .map_err(|e| err("run.time_step.overlap_fraction", e))?;
-        positive(r.time_step.event_fraction).map_err(|e| err("run.time_step.event_fraction", e))?;
-        if r.time_step.event_hold == 0 {
-            return Err(err("run.time_step.event_hold", "must be at least 1".into()));
-        }
-        if let Some(dt) = r.time_step.fixed {
-            positive(dt).map_err(|e| err("run.time_step.fixed", e))?;
-        }
+        r.time_step
+            .check()
+            .map_err(|(f, why)| err(&format!("run.time_step.{f}"), why))?;
         if let crate::step_control::Pipeline::NeighbourList { skin } = r.time_step.pipeline {
             positive(skin).map_err(|e| {
                 err(
