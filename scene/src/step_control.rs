@@ -95,8 +95,7 @@ impl Default for TimeStepControl {
 
 impl TimeStepControl {
     /// The first field out of range, named within the control
-    /// (`steps_per_period`, `event_hold`, ...), and why; the pipeline is
-    /// not checked here.
+    /// (`steps_per_period`, `event_hold`, `pipeline.skin`, ...), and why.
     pub fn check(&self) -> Result<(), (&'static str, String)> {
         let positive =
             |field, v: f64| crate::scene::checks::positive(v).map_err(|reason| (field, reason));
@@ -108,6 +107,10 @@ impl TimeStepControl {
         }
         if let Some(dt) = self.fixed {
             positive("fixed", dt)?;
+        }
+        if let Pipeline::NeighbourList { skin } = self.pipeline {
+            crate::scene::checks::positive(skin)
+                .map_err(|e| ("pipeline.skin", format!("{e} (smallest grain radii)")))?;
         }
         Ok(())
     }

@@ -357,6 +357,16 @@ mod tests {
                 "seed: 1, physics: (twisting: Some(true)),",
                 "physics.twisting",
             ),
+            (
+                "seed: 1,",
+                "seed: 1, time_step: (event_hold: 0),",
+                "time_step.event_hold",
+            ),
+            (
+                "seed: 1,",
+                "seed: 1, time_step: (pipeline: neighbour_list(skin: 0.0)),",
+                "time_step.pipeline.skin",
+            ),
         ];
         for (from, to, field) in cases {
             let text = GOOD.replace(from, to);

@@ -137,14 +137,6 @@ impl<'a> Preparation<'a> {
         r.time_step
             .check()
             .map_err(|(f, why)| err(&format!("run.time_step.{f}"), why))?;
-        if let crate::step_control::Pipeline::NeighbourList { skin } = r.time_step.pipeline {
-            positive(skin).map_err(|e| {
-                err(
-                    "run.time_step.pipeline.skin",
-                    format!("{e} (smallest grain radii)"),
-                )
-            })?;
-        }
         if r.ledger_every == 0 {
             return Err(err("run.ledger_every", "must be at least 1".into()));
         }
