@@ -106,12 +106,16 @@ impl Adhesion {
     /// The total of the ledger (world units): kinetic + stored + dissipated,
     /// plus the potential and the surfaces' kinetic energy when not zero.
     pub fn total_energy(&self) -> f64 {
-        let k = self.kinetic();
+        self.total_with(&self.kinetic(), self.surroundings_energy())
+    }
+
+    /// [`Adhesion::total_energy`] from the grains' kinetic energy `k` and
+    /// the surroundings' `(potential, kinetic)`, computed once by the caller.
+    fn total_with(&self, k: &Kinetic, (pot, ks): (f64, f64)) -> f64 {
         let mut total = k.translational
             + k.rotational
             + self.ledger.stored.total()
             + self.ledger.dissipated.total();
-        let (pot, ks) = self.surroundings_energy();
         if pot != 0.0 || ks != 0.0 {
             total += pot + ks;
         }
@@ -131,7 +135,7 @@ impl Adhesion {
     /// energy (a grain thrown in) to count from there.
     pub fn rebase_ledger(&mut self) {
         let k = self.kinetic();
-        self.ledger.initial_total = self.total_energy();
+        self.ledger.initial_total = self.total_with(&k, self.surroundings_energy());
         self.ledger.initial_kinetic = k.translational + k.rotational;
         self.ledger.based = true;
     }
@@ -152,8 +156,8 @@ impl Adhesion {
         let k = self.kinetic();
         let stored = self.ledger.stored.map(|x| x * e);
         let dissipated = self.ledger.dissipated.map(|x| x * e);
-        let total = self.total_energy() * e;
         let (pot, ks) = self.surroundings_energy();
+        let total = self.total_with(&k, (pot, ks)) * e;
         let initial_total = self.ledger.initial_total * e;
         let initial_kinetic = self.ledger.initial_kinetic * e;
         Ledger {
