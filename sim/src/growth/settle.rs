@@ -7,7 +7,7 @@ use super::{bonded_pairs, P};
 use crate::face;
 use crate::plugin::GrainId;
 use crate::rapier::prelude::Vector;
-use crate::world::{GrainState, SimError, Simulation};
+use crate::world::{GrainState, Ledger, SimError, Simulation};
 use coag_scene::aggregate::distance;
 use coag_scene::aggregate::space::{dot, sub};
 use coag_scene::growth::space::RigidPart;
@@ -41,15 +41,17 @@ pub(super) fn settle_impact(
     let window = settle
         .window
         .unwrap_or_else(|| 50.0 * sim.adhesion.shortest_period().unwrap_or(0.0) * sim.units().time);
-    let mark = |sim: &Simulation| {
+    // the time, the dissipated energy (of the ledger `l`, read once per check)
+    // and the contacts made and broken so far
+    let mark = |sim: &Simulation, l: &Ledger| {
         (
             sim.time(),
-            sim.ledger().dissipated.total(),
+            l.dissipated.total(),
             sim.adhesion.contacts_made(),
             sim.adhesion.broken_contacts().len(),
         )
     };
-    let mut start = mark(sim);
+    let mut start = mark(sim, &sim.ledger());
     let check_every = 200;
     let mut ledger_error: f64 = 0.0;
     let finish = loop {
@@ -62,11 +64,11 @@ pub(super) fn settle_impact(
         }
         let touched = sim.adhesion.contacts_made() > made0;
         if t < settle.min_duration || !touched {
-            start = mark(sim);
+            start = mark(sim, &l);
             continue;
         }
         if sim.time() - start.0 >= window {
-            let now = mark(sim);
+            let now = mark(sim, &l);
             let changed = now.2 != start.2 || now.3 != start.3;
             // a bounce is reported as such even if it dissipates nothing more
             if !changed && separating(sim, present) {
