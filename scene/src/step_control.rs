@@ -109,8 +109,8 @@ impl TimeStepControl {
             positive("fixed", dt)?;
         }
         if let Pipeline::NeighbourList { skin } = self.pipeline {
-            crate::scene::checks::positive(skin)
-                .map_err(|e| ("pipeline.skin", format!("{e} (smallest grain radii)")))?;
+            positive("pipeline.skin", skin)
+                .map_err(|(f, e)| (f, format!("{e} (smallest grain radii)")))?;
         }
         Ok(())
     }
