@@ -694,7 +694,7 @@ fn bench(py: &Path, n: usize, rounds: usize, dim: u8) -> Result<(), String> {
             );
         }
     }
-    for (v, l) in variants.iter().zip(&ls) {
+    for (k, (v, l)) in variants.iter().zip(&ls).enumerate() {
         if l.grains != c.grains || l.contacts != c.contacts || l.dt != c.dt {
             println!(
                 "  note: LAMMPS ({v}) starts with {} grains, {} contacts and a step of {:e} s, coag with {}, {} and {:e} s",
@@ -704,7 +704,7 @@ fn bench(py: &Path, n: usize, rounds: usize, dim: u8) -> Result<(), String> {
         println!(
             "  ratio LAMMPS ({v}) / coag: {:.2}{}",
             l.s_per_step / c.s_per_step,
-            if std::ptr::eq(l, &ls[target]) {
+            if k == target {
                 " (the target: at least 2)"
             } else {
                 ""
